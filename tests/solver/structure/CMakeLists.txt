@@ -1,6 +1,6 @@
 # Structure, activation and coupling tests (issue 5): each compares with an outside number
 # (finite differences, adjointness, analytic solutions, the paper's Table 2).
-foreach(name constitutive activation coupling static ibfe ibfe_tube output)
+foreach(name constitutive activation coupling static ibfe ibfe_tube output monitor run)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
     add_executable(test_structure_${name} test_${name}.cpp)
     target_link_libraries(test_structure_${name} PRIVATE gisim_solver GTest::gtest_main)

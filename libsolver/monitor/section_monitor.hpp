@@ -1,0 +1,61 @@
+#pragma once
+// Lumen cross-sections of the deformed cavity at fixed planes (the stomach's section planes of
+// stomach-geom's planes.json): the lumen area in each plane and the fluid's axial velocity
+// through it (along the plane normal, which points from the fundus toward the pylorus, the
+// direction the peristaltic wave travels; negative is retrograde).
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "coupling/mac_interaction.hpp"
+#include "grid/grid.hpp"
+#include "libgeom/mesh/tet_mesh.hpp"
+
+namespace gisim {
+
+struct SectionPlaneSpec {
+  int index = 0;                       ///< plane number (1-based, as in planes.json)
+  Eigen::Vector3d origin, normal;      ///< [m], unit
+  Eigen::Vector3d major_axis, minor_axis;  ///< unit, in the plane
+  double semi_major = 0, semi_minor = 0;   ///< relaxed inner semi-axes [m]
+};
+
+/// Reads the "planes" of a stomach-geom planes.json. Throws std::runtime_error "PATH: ..." on a
+/// missing or malformed field (non-finite numbers, zero normals, non-positive semi-axes).
+std::vector<SectionPlaneSpec> read_section_planes(const std::string& path);
+
+struct SectionMeasure {
+  double area = 0;        ///< lumen area [m^2]
+  double axial_mean = 0;  ///< mean u.n over the lumen [m/s]
+  double axial_min = 0;   ///< [m/s]
+  double axial_max = 0;   ///< [m/s]
+};
+
+class SectionMonitor {
+ public:
+  /// wall: inner wall triangles (node ids, normals into the cavity); h: grid spacing [m]
+  /// (velocity samples h/2 apart). Only wall pieces within reach * semi_major of a plane's
+  /// origin count for that plane, so a plane does not pick up distant parts of the J-shaped
+  /// stomach it also crosses.
+  SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall, double h,
+                 double reach = 1.3);
+
+  const std::vector<SectionPlaneSpec>& planes() const { return planes_; }
+
+  /// One measure per plane at positions x (N x 3 [m]) with face velocity u (interpolated with
+  /// `interaction`'s kernel). A plane that no longer meets the wall gets area 0 and velocity 0.
+  void measure(const geom::Points3& x, const FaceField& u, const MacInteraction& interaction,
+               std::vector<SectionMeasure>& out);
+
+ private:
+  std::vector<SectionPlaneSpec> planes_;
+  std::vector<std::array<int, 3>> wall_;
+  double spacing_, reach_;
+  // Scratch, reused every call.
+  std::vector<std::array<double, 4>> segments_;  ///< in-plane (s0, t0, s1, t1)
+  std::vector<double> crossings_;
+  geom::Points3 samples_, sample_u_;
+};
+
+}  // namespace gisim
