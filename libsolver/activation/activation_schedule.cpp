@@ -101,6 +101,21 @@ ActivationSchedule ActivationSchedule::load(const std::string& path) {
   return from_json(geom::load_json_file(path), path);
 }
 
+nlohmann::json ActivationSchedule::to_json() const {
+  nlohmann::json list = nlohmann::json::array();
+  for (const PlaneActivation& p : planes_) {
+    nlohmann::json e{{"plane", p.plane}};
+    switch (p.law) {
+      case ActivationLaw::Inactive: e["law"] = "inactive"; break;
+      case ActivationLaw::Gaussian: e.update({{"law", "gaussian"}, {"t_a", p.t_a}, {"t_b", p.t_b}, {"r_max", p.r_max}}); break;
+      case ActivationLaw::Hold: e.update({{"law", "hold"}, {"t_a", p.t_a}, {"t_hold", p.t_hold}, {"r_max", p.r_max}}); break;
+      case ActivationLaw::Ramp: e.update({{"law", "ramp"}, {"times", p.times}, {"lambda", p.lambda}}); break;
+    }
+    list.push_back(e);
+  }
+  return {{"format", "gisim-activation"}, {"version", 1}, {"sigma", sigma_}, {"planes", list}};
+}
+
 const PlaneActivation* ActivationSchedule::find(int plane) const {
   if (plane < 1 || plane >= static_cast<int>(index_of_plane_.size())) return nullptr;
   const int i = index_of_plane_[static_cast<std::size_t>(plane)];

@@ -54,6 +54,8 @@ class ActivationSchedule {
   /// duplicate planes throw std::runtime_error "FILE: field ...".
   static ActivationSchedule from_json(const nlohmann::json& root, const std::string& file);
   static ActivationSchedule load(const std::string& path);
+  /// The schedule in the format from_json reads.
+  nlohmann::json to_json() const;
 
   /// Contraction r(t) of plane id (0 for planes without a law, and for plane 0).
   double contraction(int plane, double t) const;

@@ -44,6 +44,16 @@ MaterialTable parse_material_table(const nlohmann::json& block, const std::strin
   return table;
 }
 
+nlohmann::json to_json(const MaterialTable& table) {
+  auto layer = [](const LayerMaterial& m) {
+    return nlohmann::json{{"matrix_modulus", m.matrix_modulus}, {"fiber_modulus", m.fiber_modulus},
+                          {"bulk_modulus", m.bulk_modulus}, {"fiber_tension_only", m.fiber_tension_only}};
+  };
+  nlohmann::json j{{"default", layer(table.fallback)}, {"layers", nlohmann::json::object()}};
+  for (const auto& [name, m] : table.layers) j["layers"][name] = layer(m);
+  return j;
+}
+
 MaterialTable load_material_table(const std::string& path) {
   return parse_material_table(geom::load_json_file(path), path);
 }

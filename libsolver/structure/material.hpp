@@ -61,6 +61,9 @@ MaterialTable parse_material_table(const nlohmann::json& block, const std::strin
 /// Reads a material file (the block above at the root).
 MaterialTable load_material_table(const std::string& path);
 
+/// The table in the format parse_material_table reads, every value explicit.
+nlohmann::json to_json(const MaterialTable& table);
+
 /// Per-element material constants in the form the force loops use.
 struct ElementMaterial {
   double matrix_modulus = 0;   ///< C [Pa]

@@ -1,5 +1,6 @@
 #include "structure/structure_checkpoint.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -11,11 +12,12 @@ namespace gisim {
 namespace {
 
 constexpr char kMagic[8] = {'g', 'i', 's', 'i', 'm', 'S', 'T', 'R'};
-constexpr std::int64_t kVersion = 1;
+constexpr std::int64_t kVersion = 2;
 
 }  // namespace
 
-void write_structure_checkpoint(const std::string& path, const geom::Points3& x, const geom::Points3& u) {
+void write_structure_checkpoint(const std::string& path, const geom::Points3& x, const geom::Points3& u,
+                                const std::vector<double>& accumulators) {
   if (x.rows() != u.rows()) throw std::invalid_argument("write_structure_checkpoint: x and u need the same rows");
   const std::string tmp = path + ".tmp";
   {
@@ -27,6 +29,9 @@ void write_structure_checkpoint(const std::string& path, const geom::Points3& x,
     out.write(reinterpret_cast<const char*>(&n), sizeof n);
     out.write(reinterpret_cast<const char*>(x.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
     out.write(reinterpret_cast<const char*>(u.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
+    const std::int64_t extra = static_cast<std::int64_t>(accumulators.size());
+    out.write(reinterpret_cast<const char*>(&extra), sizeof extra);
+    out.write(reinterpret_cast<const char*>(accumulators.data()), static_cast<std::streamsize>(sizeof(double) * accumulators.size()));
     if (!out) throw std::runtime_error(path + ": write failed");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -35,7 +40,8 @@ void write_structure_checkpoint(const std::string& path, const geom::Points3& x,
   }
 }
 
-void read_structure_checkpoint(const std::string& path, Eigen::Index node_count, geom::Points3& x, geom::Points3& u) {
+void read_structure_checkpoint(const std::string& path, Eigen::Index node_count, geom::Points3& x, geom::Points3& u,
+                               std::vector<double>* accumulators) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open structure checkpoint");
   char magic[8];
@@ -54,7 +60,15 @@ void read_structure_checkpoint(const std::string& path, Eigen::Index node_count,
   u.resize(node_count, 3);
   in.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
   in.read(reinterpret_cast<char*>(u.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
+  std::int64_t extra = -1;
+  in.read(reinterpret_cast<char*>(&extra), sizeof extra);
+  if (!in || extra < 0 || extra > 1024) throw std::runtime_error(path + ": structure checkpoint is truncated");
+  std::vector<double> values(static_cast<std::size_t>(extra));
+  in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(sizeof(double) * values.size()));
   if (!in) throw std::runtime_error(path + ": structure checkpoint is truncated");
+  for (double v : values)
+    if (!std::isfinite(v)) throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
+  if (accumulators) *accumulators = std::move(values);
   if (in.peek() != std::char_traits<char>::eof()) throw std::runtime_error(path + ": structure checkpoint has trailing bytes");
   if (!x.allFinite() || !u.allFinite()) throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
 }
