@@ -2,6 +2,7 @@
 //
 //   gisim run CASE.json [--out DIR] [--restart FILE] [--threads N] [--quiet]
 //   gisim check CASE.json
+//   gisim report RUN_DIR --activation SCHEDULE.json [--out DIR]
 //
 // Exit codes: 0 done, 1 bad input, 2 the run failed (blow-up, I/O), 128+signal when
 // stopped by SIGINT/SIGTERM after writing a checkpoint.
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "analysis/peristalsis_report.hpp"
 #include "case/case.hpp"
 #include "run/simulation.hpp"
 
@@ -57,10 +59,31 @@ int main(int argc, char** argv) {
   run->add_flag("--no-fields", no_fields, "skip .vti/.vtp output (benchmarks)");
   CLI::App* check = app.add_subcommand("check", "validate a case and print it with all defaults resolved");
   check->add_option("case", case_path, "case file (JSON)")->required();
+  std::string run_dir, activation_path, report_dir;
+  CLI::App* report = app.add_subcommand("report", "check a finished peristalsis run against the paper's observations; write summary.md/json");
+  report->add_option("run", run_dir, "run folder (diagnostics.csv, sections.csv, run_summary.json)")->required()->check(CLI::ExistingDirectory);
+  report->add_option("--activation", activation_path, "the activation schedule the run used (JSON)")->required()->check(CLI::ExistingFile);
+  report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+  }
+
+  if (report->parsed()) {
+    try {
+      const gisim::PeristalsisRun r = gisim::read_peristalsis_run(run_dir);
+      const gisim::PeristalsisReport rep =
+          gisim::compute_peristalsis_report(r, gisim::ActivationSchedule::load(activation_path));
+      if (report_dir.empty()) report_dir = run_dir;
+      std::filesystem::create_directories(report_dir);
+      gisim::write_peristalsis_summary(rep, report_dir);
+      std::printf("gisim report: %s/summary.md: observations %s\n", report_dir.c_str(), rep.pass() ? "all pass" : "NOT all pass");
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gisim: error: %s\n", e.what());
+      return 1;
+    }
   }
 
   // 2. Read and validate the case.

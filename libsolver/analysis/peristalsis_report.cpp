@@ -20,7 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A CSV file as columns of numbers, looked up by header name.
+/// A CSV file as columns looked up by header name; a column is parsed as numbers when asked
+/// for, so text columns the report does not use (e.g. dt_limit) are no error.
 class CsvColumns {
  public:
   explicit CsvColumns(const std::string& path) : path_(path) {
@@ -36,7 +37,8 @@ class CsvColumns {
       if (fields.size() != names_.size())
         throw std::runtime_error(path + ": line " + std::to_string(line_no) + " has " + std::to_string(fields.size()) +
                                  " fields, the header has " + std::to_string(names_.size()));
-      for (std::size_t c = 0; c < fields.size(); ++c) columns_[c].push_back(parse(fields[c], line_no, names_[c]));
+      for (std::size_t c = 0; c < fields.size(); ++c) columns_[c].push_back(fields[c]);
+      line_numbers_.push_back(line_no);
     }
   }
 
@@ -48,8 +50,10 @@ class CsvColumns {
   std::vector<double> column(const std::string& name, std::size_t rows) const {
     const auto it = std::find(names_.begin(), names_.end(), name);
     if (it == names_.end()) throw std::runtime_error(path_ + ": no column \"" + name + "\" in the header");
-    const std::vector<double>& v = columns_[static_cast<std::size_t>(it - names_.begin())];
-    return {v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rows)};
+    const std::vector<std::string>& text = columns_[static_cast<std::size_t>(it - names_.begin())];
+    std::vector<double> v(rows);
+    for (std::size_t r = 0; r < rows; ++r) v[r] = parse(text[r], line_numbers_[r], name);
+    return v;
   }
 
  private:
@@ -76,15 +80,16 @@ class CsvColumns {
 
   std::string path_;
   std::vector<std::string> names_;
-  std::vector<std::vector<double>> columns_;
+  std::vector<std::vector<std::string>> columns_;
+  std::vector<std::size_t> line_numbers_;
 };
 
-RunSummary read_run_summary(const std::string& path) {
+RunSummaryRecord read_run_summary(const std::string& path) {
   const nlohmann::json root_json = geom::load_json_file(path);
   // Not strict about unknown keys: the solver may add fields without breaking the report.
   geom::JsonFields root(root_json, path, "");
   constexpr double kBig = 1e18;
-  RunSummary s;
+  RunSummaryRecord s;
   s.steps = static_cast<long>(root.number("steps", 0, kBig, ""));
   s.final_time_s = root.number("final_time_s", 0, kBig, "s");
   s.wall_s = root.number("wall_s", 0, kBig, "s");

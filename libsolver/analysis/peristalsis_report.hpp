@@ -27,7 +27,7 @@ struct SectionSeries {
 };
 
 /// run_summary.json, written by the solver when a run ends.
-struct RunSummary {
+struct RunSummaryRecord {
   long steps = 0;
   double final_time_s = 0, wall_s = 0, setup_s = 0;
   int threads = 0;
@@ -47,7 +47,7 @@ struct PeristalsisRun {
   std::vector<double> min_J;                       ///< smallest det F over the elements
   std::vector<double> inverted_elements;           ///< count of elements with det F <= 0
   std::vector<SectionSeries> sections;             ///< by increasing plane index
-  std::optional<RunSummary> summary;               ///< absent while the run is unfinished
+  std::optional<RunSummaryRecord> summary;               ///< absent while the run is unfinished
 };
 
 /// Reads a run folder.
@@ -140,7 +140,7 @@ struct CostReport {
   long steps = 0;                  ///< time steps taken
   double wall_s = 0;               ///< wall time of the run (so far) [s]
   double wall_per_step_s = 0;      ///< stepping wall time per step (setup excluded) [s]
-  std::optional<RunSummary> summary;  ///< the rest of run_summary.json, when present
+  std::optional<RunSummaryRecord> summary;  ///< the rest of run_summary.json, when present
 };
 
 struct PeristalsisReport {

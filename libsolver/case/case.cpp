@@ -1,6 +1,9 @@
 #include "case/case.hpp"
 
+#include "structure/structure_mesh.hpp"
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -89,6 +92,15 @@ class Reader {
       if (v.get<std::string>() == a) return a;
     fail(field(key), v, "allowed: " + list);
   }
+  std::string text(const std::string& key, const std::string& fallback, bool required = false) {
+    if (!has(key)) {
+      if (required) fail(field(key), json(nullptr), "is required (a string)");
+      return fallback;
+    }
+    const json& v = raw(key);
+    if (!v.is_string() || v.get<std::string>().empty()) fail(field(key), v, "must be a non-empty string");
+    return v.get<std::string>();
+  }
   /// Reports the first key that was never read.
   void finish(const std::vector<std::string>& known) const {
     for (auto it = j_.begin(); it != j_.end(); ++it)
@@ -170,6 +182,58 @@ json shape_json(const Shape& s) {
   return {};
 }
 
+// A path in a case file is relative to the case file's folder.
+std::string resolve_path(const std::string& case_file, const std::string& p) {
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(case_file).parent_path() / path).lexically_normal().string();
+}
+
+StructureSettings parse_structure(Reader& st, const std::string& source) {
+  StructureSettings s;
+  s.mesh = resolve_path(source, st.text("mesh", "", true));
+  if (!std::filesystem::is_regular_file(s.mesh))
+    st.fail(st.field("mesh"), json(s.mesh), "no such file (paths are relative to the case file's folder)");
+  // Materials and activation: a file name (relative to the case) or the block itself.
+  auto file_or_block = [&](const std::string& key, auto parse_block, auto load_file) {
+    const json& v = st.raw(key);
+    try {
+      if (v.is_string()) return load_file(resolve_path(source, v.get<std::string>()));
+      if (v.is_object()) return parse_block(v, source + ": " + st.field(key));
+    } catch (const std::exception& e) {
+      throw CaseError(e.what());
+    }
+    st.fail(st.field(key), v, "must be a file name or an object");
+  };
+  if (st.has("materials"))
+    s.materials = file_or_block("materials", parse_material_table, load_material_table);
+  if (st.has("activation"))
+    s.activation = file_or_block("activation", ActivationSchedule::from_json, ActivationSchedule::load);
+  Reader cp = st.object("coupling");
+  s.coupling.kernel = parse_delta_kernel(cp.choice("kernel", "IB_4", {"IB_4", "IB_3", "BSPLINE_3"}));
+  s.coupling.point_density = cp.number("point_density", 2.0, 0.5, 10);
+  s.coupling.mass = cp.choice("mass", "consistent", {"consistent", "lumped"}) == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+  cp.finish({"kernel", "point_density", "mass"});
+  s.cfl = st.number("cfl", 0.5, 0, 1, true);
+  s.cavity_layers = {"CM"};
+  if (st.has("cavity_layers")) {
+    const json& v = st.raw("cavity_layers");
+    if (!v.is_array()) st.fail(st.field("cavity_layers"), v, "must be an array of layer names ([] for none)");
+    s.cavity_layers.clear();
+    for (const auto& name : v) {
+      if (!name.is_string() || name.get<std::string>().empty()) st.fail(st.field("cavity_layers"), v, "must be an array of layer names");
+      s.cavity_layers.push_back(name.get<std::string>());
+    }
+  }
+  if (st.has("sections")) {
+    s.sections = resolve_path(source, st.text("sections", ""));
+    if (!std::filesystem::is_regular_file(s.sections))
+      st.fail(st.field("sections"), json(s.sections), "no such file (a stomach-geom planes.json, relative to the case file's folder)");
+  }
+  st.finish({"mesh", "materials", "activation", "coupling", "cfl", "cavity_layers", "sections"});
+  return s;
+}
+
 const char* kFaceNames[3][2] = {{"x_low", "x_high"}, {"y_low", "y_high"}, {"z_low", "z_high"}};
 
 }  // namespace
@@ -180,28 +244,59 @@ Case parse_case(const json& j, const std::string& source) {
   Reader root(j, "", source);
   FlowParameters& f = c.flow;
 
+  // The structure first: a grid may be sized around it.
+  if (root.has("structure")) {
+    Reader st = root.object("structure");
+    c.structure = parse_structure(st, source);
+  }
+
   Reader grid = root.object("grid");
-  if (!grid.has("cells")) grid.fail(grid.field("cells"), json(nullptr), "is required (3 positive integers)");
-  const json& cells = grid.raw("cells");
-  if (!cells.is_array() || cells.size() != 3) grid.fail(grid.field("cells"), cells, "must be an array of 3 integers");
-  for (int d = 0; d < 3; ++d) {
-    if (!cells[d].is_number_integer() || cells[d].get<long>() < 1 || cells[d].get<long>() > 4096)
-      grid.fail(grid.field("cells"), cells, "each entry must be an integer in [1, 4096]");
-    f.grid.n[d] = cells[d].get<int>();
+  if (grid.has("spacing")) {
+    // A box of cubic cells around the structure: its bounds plus the margin, rounded out to
+    // whole cells (so the structure stays clear of the walls the delta kernel must not reach).
+    const double h = grid.required_number("spacing", 0, 1, true);
+    const double margin = grid.required_number("margin", 0, 10);
+    if (!c.structure) grid.fail(grid.field("spacing"), j["grid"]["spacing"], "sizes the grid around the structure: needs a \"structure\" block");
+    if (margin < 3 * h)
+      grid.fail(grid.field("margin"), j["grid"]["margin"], "must be at least 3 cells (3 * spacing): the delta kernel reaches 2 cells");
+    StructureMesh mesh;
+    try {
+      mesh = read_structure_vtu(c.structure->mesh);
+    } catch (const std::runtime_error& e) {
+      throw CaseError(e.what());
+    }
+    const Eigen::Vector3d lo = mesh.mesh.nodes.colwise().minCoeff().transpose(), hi = mesh.mesh.nodes.colwise().maxCoeff().transpose();
+    for (int d = 0; d < 3; ++d) {
+      const double lower = h * std::floor((lo[d] - margin) / h), upper = h * std::ceil((hi[d] + margin) / h);
+      f.grid.n[d] = int(std::lround((upper - lower) / h));
+      f.grid.lower[d] = lower;
+      if (f.grid.n[d] > 4096) grid.fail(grid.field("spacing"), j["grid"]["spacing"], "gives more than 4096 cells along an axis");
+    }
+    f.grid.h = h;
+    grid.finish({"spacing", "margin"});
+  } else {
+    if (!grid.has("cells")) grid.fail(grid.field("cells"), json(nullptr), "is required (3 positive integers)");
+    const json& cells = grid.raw("cells");
+    if (!cells.is_array() || cells.size() != 3) grid.fail(grid.field("cells"), cells, "must be an array of 3 integers");
+    for (int d = 0; d < 3; ++d) {
+      if (!cells[d].is_number_integer() || cells[d].get<long>() < 1 || cells[d].get<long>() > 4096)
+        grid.fail(grid.field("cells"), cells, "each entry must be an integer in [1, 4096]");
+      f.grid.n[d] = cells[d].get<int>();
+    }
+    const Eigen::Vector3d lower = grid.vec3("lower", Eigen::Vector3d::Zero(), true), upper = grid.vec3("upper", Eigen::Vector3d::Zero(), true);
+    std::array<double, 3> h{};
+    for (int d = 0; d < 3; ++d) {
+      if (upper[d] <= lower[d]) grid.fail(grid.field("upper"), j["grid"]["upper"], "must exceed grid.lower in every component");
+      h[d] = (upper[d] - lower[d]) / f.grid.n[d];
+      f.grid.lower[d] = lower[d];
+    }
+    if (std::abs(h[1] - h[0]) > 1e-9 * h[0] || std::abs(h[2] - h[0]) > 1e-9 * h[0])
+      grid.fail(grid.field("upper"), j["grid"]["upper"],
+                "cells must be cubes: (upper - lower) / cells must be equal in x, y, z (got " + std::to_string(h[0]) + ", " +
+                    std::to_string(h[1]) + ", " + std::to_string(h[2]) + " m)");
+    f.grid.h = h[0];
+    grid.finish({"cells", "lower", "upper"});
   }
-  const Eigen::Vector3d lower = grid.vec3("lower", Eigen::Vector3d::Zero(), true), upper = grid.vec3("upper", Eigen::Vector3d::Zero(), true);
-  std::array<double, 3> h{};
-  for (int d = 0; d < 3; ++d) {
-    if (upper[d] <= lower[d]) grid.fail(grid.field("upper"), j["grid"]["upper"], "must exceed grid.lower in every component");
-    h[d] = (upper[d] - lower[d]) / f.grid.n[d];
-    f.grid.lower[d] = lower[d];
-  }
-  if (std::abs(h[1] - h[0]) > 1e-9 * h[0] || std::abs(h[2] - h[0]) > 1e-9 * h[0])
-    grid.fail(grid.field("upper"), j["grid"]["upper"],
-              "cells must be cubes: (upper - lower) / cells must be equal in x, y, z (got " + std::to_string(h[0]) + ", " +
-                  std::to_string(h[1]) + ", " + std::to_string(h[2]) + " m)");
-  f.grid.h = h[0];
-  grid.finish({"cells", "lower", "upper"});
 
   Reader fluids = root.object("fluids");
   const char* phase_names[2] = {"inside", "outside"};
@@ -290,13 +385,22 @@ Case parse_case(const json& j, const std::string& source) {
                                                : SliceField::LevelSet;
     png.finish({"axis", "position", "field"});
   }
-  out.finish({"interval", "checkpoint_steps", "checkpoint_seconds", "png_slice"});
+  if (out.has("midplane")) {
+    Reader mp = out.object("midplane");
+    c.output.midplane = true;
+    c.output.midplane_axis = mp.choice("axis", "y", {"x", "y", "z"})[0] - 'x';
+    const int a = c.output.midplane_axis;
+    const double lo = f.grid.lower[a], hi = lo + f.grid.h * f.grid.n[a];
+    c.output.midplane_position = mp.number("position", 0.5 * (lo + hi), lo, hi * (1 - 1e-12) + lo * 1e-12);
+    mp.finish({"axis", "position"});
+  }
+  out.finish({"interval", "checkpoint_steps", "checkpoint_seconds", "png_slice", "midplane"});
 
   Reader lim = root.object("limits");
   f.max_velocity = lim.number("max_velocity", 100, 0, 1e8, true);
   lim.finish({"max_velocity"});
 
-  root.finish({"grid", "fluids", "gravity", "initial", "boundaries", "time", "level_set", "pressure", "output", "limits"});
+  root.finish({"grid", "fluids", "gravity", "initial", "boundaries", "time", "level_set", "pressure", "output", "limits", "structure"});
   return c;
 }
 
@@ -341,7 +445,22 @@ json to_json(const Case& c) {
                                 {"position", c.output.png_position},
                                 {"field", fields[int(c.output.png_field)]}};
   }
+  if (c.output.midplane)
+    j["output"]["midplane"] = {{"axis", std::string(1, char('x' + c.output.midplane_axis))}, {"position", c.output.midplane_position}};
   j["limits"] = {{"max_velocity", f.max_velocity}};
+  if (c.structure) {
+    const StructureSettings& s = *c.structure;
+    j["structure"] = {{"mesh", s.mesh},
+                      {"materials", to_json(s.materials)},
+                      {"activation", s.activation.to_json()},
+                      {"coupling",
+                       {{"kernel", to_string(s.coupling.kernel)},
+                        {"point_density", s.coupling.point_density},
+                        {"mass", s.coupling.mass == MassKind::Lumped ? "lumped" : "consistent"}}},
+                      {"cfl", s.cfl},
+                      {"cavity_layers", s.cavity_layers}};
+    if (!s.sections.empty()) j["structure"]["sections"] = s.sections;
+  }
   return j;
 }
 

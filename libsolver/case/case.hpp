@@ -3,12 +3,17 @@
 // All quantities SI (m, s, kg/m^3, Pa s, m/s^2).
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "activation/activation_schedule.hpp"
+#include "coupling/ibfe_coupling.hpp"
 #include "fluid/flow_solver.hpp"
 #include "io/vtk_output.hpp"
 #include "levelset/shapes.hpp"
+#include "structure/material.hpp"
 
 namespace gisim {
 
@@ -25,6 +30,21 @@ struct OutputSettings {
   int png_axis = 1;             ///< slice normal: 0 x, 1 y, 2 z
   double png_position = 0;      ///< slice position along the normal [m]
   SliceField png_field = SliceField::Density;
+  bool midplane = false;        ///< also write a gnuplot-ready mid-plane frame (io/midplane_frame.hpp)
+  int midplane_axis = 1;        ///< its normal: 0 x, 1 y, 2 z
+  double midplane_position = 0; ///< [m]
+};
+
+/// The immersed elastic structure (IBFE) of a case; paths are resolved against the case
+/// file's folder.
+struct StructureSettings {
+  std::string mesh;                        ///< fiber .vtu of fiber-assign
+  MaterialTable materials;                 ///< per layer (defaults: the paper's CM/LM constants)
+  ActivationSchedule activation;           ///< lambda(t) per activation plane (default: none)
+  IBFEOptions coupling;                    ///< kernel, interaction point density, mass
+  double cfl = 0.5;                        ///< dt <= cfl * h / c_structure
+  std::vector<std::string> cavity_layers;  ///< layers bounding the cavity (empty: no cavity diagnostics)
+  std::string sections;                    ///< stomach-geom planes.json for lumen sections ("" none)
 };
 
 struct Case {
@@ -35,6 +55,7 @@ struct Case {
   double end_time = 0;                ///< [s]
   long max_steps = 0;                 ///< 0: unlimited
   OutputSettings output;
+  std::optional<StructureSettings> structure;
 };
 
 /// Validates j (from file `source`) and fills every default. Unknown keys, wrong

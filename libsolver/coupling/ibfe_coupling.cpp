@@ -65,7 +65,7 @@ IBFEStepReport IBFECoupling::step(double dt) {
 
   for (int c = 0; c < 3; ++c) previous_velocity_.c[c] = fluid_.state().velocity.c[c];
   const auto t2 = clock::now();
-  fluid_.step(dt);
+  report.fluid = fluid_.step(dt);
   const auto t3 = clock::now();
   const FaceField& now = fluid_.state().velocity;
   for (int c = 0; c < 3; ++c)

@@ -32,6 +32,7 @@ struct IBFEOptions {
 };
 
 struct IBFEStepReport {
+  StepReport fluid;                ///< the flow solver's report of the step
   Eigen::Index interaction_points = 0;
   int projection_iterations = 0;   ///< largest CG iteration count of the step
   double min_J = 0;                ///< at X^{n+1}
@@ -69,6 +70,13 @@ class IBFECoupling {
   void set_pressure_load(const PressureLoad* load);
 
   const IBFETimes& times() const { return times_; }
+
+  /// The last step's midpoint state: positions X^{n+1/2} [m] and the fluid velocity
+  /// (u^n + u^{n+1})/2 [m/s] the structure moved with. Fluxes measured on them (with
+  /// velocities() = U^{n+1/2}) are consistent with the position update.
+  const geom::Points3& midpoint_positions() const { return x_half_; }
+  const FaceField& midpoint_fluid_velocity() const { return average_velocity_; }
+  const MacInteraction& interaction() const { return interaction_; }
 
   /// Elastic energy [J] at the current positions and structure kinetic energy [J] with density
   /// rho (consistent or lumped mass as configured).

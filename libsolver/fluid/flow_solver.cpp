@@ -19,6 +19,7 @@ std::string to_string(DtLimit limit) {
     case DtLimit::Gravity: return "gravity";
     case DtLimit::Maximum: return "dt_max";
     case DtLimit::EndTime: return "end_time";
+    case DtLimit::Structure: return "structure";
   }
   return "?";
 }
@@ -45,7 +46,10 @@ void for_each_cell(const Grid& grid, Body&& body) {
 
 }  // namespace
 
-FlowSolver::FlowSolver(const FlowParameters& parameters) : par_(parameters) {
+FlowSolver::FlowSolver(const FlowParameters& parameters)
+    : par_(parameters),
+      two_phase_(parameters.fluids[0].density != parameters.fluids[1].density ||
+                 parameters.fluids[0].viscosity != parameters.fluids[1].viscosity) {
   const Grid& g = par_.grid;
   for (int c = 0; c < 3; ++c) {
     const auto range = face_unknown_range(g, par_.boundaries, c);
@@ -246,10 +250,12 @@ StepReport FlowSolver::step(double dt) {
     fill_velocity_ghosts(g, bc, u_stage_);
     lap(times_.advection);
 
-    level_set_advection_rhs(g, advect_, s.level_set, band, phi_rhs_);
-    double* phi = s.level_set.data();
-    for_each_cell(g, [&](std::ptrdiff_t i) { phi[i] = w_old * phi0_[i] + w_new * (phi[i] + dt * phi_rhs_[i]); });
-    fill_cell_ghosts(g, bc, s.level_set);
+    if (two_phase_) {
+      level_set_advection_rhs(g, advect_, s.level_set, band, phi_rhs_);
+      double* phi = s.level_set.data();
+      for_each_cell(g, [&](std::ptrdiff_t i) { phi[i] = w_old * phi0_[i] + w_new * (phi[i] + dt * phi_rhs_[i]); });
+      fill_cell_ghosts(g, bc, s.level_set);
+    }
     lap(times_.level_set);
   }
 
@@ -286,7 +292,7 @@ StepReport FlowSolver::step(double dt) {
 
   s.time = t0 + dt;
   ++s.step;
-  if (par_.reinit_interval > 0 && s.step % par_.reinit_interval == 0) {
+  if (two_phase_ && par_.reinit_interval > 0 && s.step % par_.reinit_interval == 0) {
     reinitialise_level_set();
     report.reinitialised = true;
   }

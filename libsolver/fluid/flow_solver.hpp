@@ -14,6 +14,8 @@
 //  3. incremental projection with coefficient 1/rho^{n+1} (hypre PCG + PFMG):
 //     p^{n+1/2} = p^{n-1/2} + q;
 //  4. every N steps phi is reinitialised to a signed distance.
+// With two identical fluids (e.g. the homogeneous stomach contents of the paper's Example 1)
+// phi changes nothing, so steps 2 and 4 leave it untouched (saves ~10% of a step).
 // Viscosity is explicit, so dt obeys a viscous limit; see compute_dt().
 #include <Eigen/Core>
 #include <array>
@@ -49,7 +51,7 @@ struct FlowParameters {
 };
 
 /// Which bound set the time step.
-enum class DtLimit { Advection, Viscous, Gravity, Maximum, EndTime };
+enum class DtLimit { Advection, Viscous, Gravity, Maximum, EndTime, Structure };
 std::string to_string(DtLimit limit);
 
 struct StepReport {
@@ -131,6 +133,7 @@ class FlowSolver {
   double max_divergence(const FaceField& u) const;
 
   FlowParameters par_;
+  bool two_phase_ = true;  ///< the fluids differ in density or viscosity
   std::array<FaceBox, 3> unknowns_;
   FlowState state_;
   FaceField body_force_;

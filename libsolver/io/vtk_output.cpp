@@ -170,17 +170,20 @@ void write_slice_png(const std::string& path, const FlowSolver& solver, int axis
   commit_file(tmp, path);
 }
 
-void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
+void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) { write_pvd_parts(path, {&entries}); }
+
+void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
     if (!out) throw std::runtime_error(path + ": cannot write");
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
     char buf[64];
-    for (const PvdEntry& e : entries) {
-      std::snprintf(buf, sizeof buf, "%.17g", e.time);
-      out << "    <DataSet timestep=\"" << buf << "\" part=\"0\" file=\"" << e.file << "\"/>\n";
-    }
+    for (std::size_t part = 0; part < series.size(); ++part)
+      for (const PvdEntry& e : *series[part]) {
+        std::snprintf(buf, sizeof buf, "%.17g", e.time);
+        out << "    <DataSet timestep=\"" << buf << "\" part=\"" << part << "\" file=\"" << e.file << "\"/>\n";
+      }
     out << "  </Collection>\n</VTKFile>\n";
     if (!out) throw std::runtime_error(path + ": write failed");
   }

@@ -34,6 +34,10 @@ struct PvdEntry {
 };
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 
+/// One collection of several series (e.g. fluid fields and structure) under one time index:
+/// series k is written as part k, so ParaView opens them together as one multiblock dataset.
+void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series);
+
 /// Renames `tmp` onto `path` (atomic on one file system); throws on failure.
 void commit_file(const std::string& tmp, const std::string& path);
 

@@ -1,18 +1,22 @@
 #include "run/simulation.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <vector>
 
 #include "io/checkpoint.hpp"
+#include "io/midplane_frame.hpp"
 #include "io/vtk_output.hpp"
 #include "levelset/shapes.hpp"
+#include "run/immersed_structure.hpp"
 
 namespace gisim {
 
@@ -71,6 +75,34 @@ std::vector<PvdEntry> read_pvd(const std::string& path, double t) {
   return out;
 }
 
+// Machine-readable cost of the run, for reports and benchmarks.
+void write_run_summary(const std::string& path, const RunSummary& s, const Grid& grid) {
+  const double loop = std::max(s.wall_seconds - s.setup_seconds, 1e-12);
+  nlohmann::json j = {{"steps", s.steps},
+                      {"final_step", s.final_step},
+                      {"final_time_s", s.final_time},
+                      {"wall_s", s.wall_seconds},
+                      {"setup_s", s.setup_seconds},
+                      {"threads", omp_get_max_threads()},
+                      {"peak_rss_bytes", s.peak_rss_bytes},
+                      {"cells", grid.cell_count()},
+                      {"cell_steps_per_s", double(grid.cell_count()) * double(s.steps) / loop},
+                      {"structure_nodes", s.structure_nodes},
+                      {"structure_elements", s.structure_elements},
+                      {"poisson_iterations", s.poisson_iterations},
+                      {"stopped_by_signal", s.stopped_by_signal},
+                      {"seconds",
+                       {{"advection", s.times.advection},
+                        {"level_set", s.times.level_set},
+                        {"pressure", s.times.pressure},
+                        {"structure_forces", s.structure_times.structure_forces},
+                        {"coupling", s.structure_times.coupling},
+                        {"fluid", s.structure_nodes ? s.structure_times.fluid : s.times.advection + s.times.level_set + s.times.pressure},
+                        {"output", s.output_seconds}}}};
+  std::ofstream(path + ".tmp") << j.dump(2) << "\n";
+  commit_file(path + ".tmp", path);
+}
+
 std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
   const long s = long(seconds + 0.5);
@@ -81,6 +113,11 @@ std::string clock_text(double seconds) {
 
 }  // namespace
 
+std::string structure_checkpoint_path(const std::string& fluid_checkpoint) {
+  const fs::path p(fluid_checkpoint);
+  return (p.parent_path() / (p.stem().string() + "_structure" + p.extension().string())).string();
+}
+
 RunSummary run_case(const Case& c, const RunOptions& options) {
   RunSummary summary;
   const double wall_start = omp_get_wtime();
@@ -88,53 +125,120 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
   const fs::path dir(options.output_directory);
   const std::string checkpoint_path = (dir / "checkpoint.bin").string();
   const std::string csv_path = (dir / "diagnostics.csv").string();
+  const std::string sections_path = (dir / "sections.csv").string();
+  const std::string frames_path = (dir / "midplane_frames.csv").string();
+  const bool restart = !options.restart_file.empty();
+  // A homogeneous fluid has no interface worth drawing.
+  const bool two_phase = c.flow.fluids[0].density != c.flow.fluids[1].density ||
+                         c.flow.fluids[0].viscosity != c.flow.fluids[1].viscosity;
 
   if (!options.quiet)
-    std::fprintf(stderr, "[init] %s\n", options.restart_file.empty() ? "level set from the initial shape, hydrostatic pressure"
-                                                                      : ("state from " + options.restart_file).c_str());
+    std::fprintf(stderr, "[init] %s\n", !restart ? "level set from the initial shape, hydrostatic pressure"
+                                                 : ("state from " + options.restart_file).c_str());
   FlowSolver solver(c.flow);
   const Grid& grid = solver.grid();
-  std::vector<PvdEntry> field_entries, surface_entries;
-  if (options.restart_file.empty()) {
-    set_initial_state(c, solver);
-    std::ofstream(csv_path + ".tmp") << kCsvHeader << "\n";
-    commit_file(csv_path + ".tmp", csv_path);
-  } else {
+  if (!restart) set_initial_state(c, solver);
+  else {
     read_checkpoint(options.restart_file, grid, solver.state());
     solver.apply_boundary_conditions();
-    if (fs::exists(csv_path)) truncate_csv(csv_path, solver.state().step);
-    else { std::ofstream(csv_path + ".tmp") << kCsvHeader << "\n"; commit_file(csv_path + ".tmp", csv_path); }
+  }
+  std::unique_ptr<ImmersedStructure> structure;
+  if (c.structure) {
+    if (!options.quiet) std::fprintf(stderr, "[init] structure from %s\n", c.structure->mesh.c_str());
+    structure = std::make_unique<ImmersedStructure>(*c.structure, solver);
+    if (restart) structure->read_checkpoint(structure_checkpoint_path(options.restart_file));
+    summary.structure_nodes = long(structure->node_count());
+    summary.structure_elements = long(structure->element_count());
+  }
+
+  // CSV files: fresh with a row for the initial state, or cut back to the restart step.
+  const std::string csv_header = std::string(kCsvHeader) + (structure ? ImmersedStructure::csv_header() : "");
+  auto start_csv = [&](const std::string& path, const std::string& header) {
+    if (restart && fs::exists(path)) truncate_csv(path, solver.state().step);
+    else { std::ofstream(path + ".tmp") << header << "\n"; commit_file(path + ".tmp", path); }
+  };
+  const bool sections = structure && structure->has_sections();
+  start_csv(csv_path, csv_header);
+  if (sections) start_csv(sections_path, structure->sections_header());
+  if (c.output.midplane) start_csv(frames_path, "step,t_s,file");
+  std::vector<PvdEntry> field_entries, surface_entries, structure_entries;
+  if (restart) {
     field_entries = read_pvd((dir / "fields.pvd").string(), solver.state().time);
     surface_entries = read_pvd((dir / "surface.pvd").string(), solver.state().time);
+    structure_entries = read_pvd((dir / "structure.pvd").string(), solver.state().time);
   }
-  std::ofstream csv(csv_path, std::ios::app);
+  std::ofstream csv(csv_path, std::ios::app), sections_csv, frames_csv;
   csv.precision(10);
+  if (sections) sections_csv.open(sections_path, std::ios::app), sections_csv.precision(10);
+  if (c.output.midplane) frames_csv.open(frames_path, std::ios::app), frames_csv.precision(10);
 
+  auto write_rows = [&](double dt, const std::string& limit, const StepReport& report, Eigen::Index points) {
+    const FlowState& s = solver.state();
+    const Diagnostics d = solver.diagnostics();
+    csv << s.step << ',' << s.time << ',' << dt << ',' << limit << ',' << d.kinetic_energy << ',' << d.max_speed << ','
+        << (s.step == 0 ? d.max_divergence : report.max_divergence) << ',' << d.phases[0].volume << ','
+        << d.phases[0].centroid[0] << ',' << d.phases[0].centroid[1] << ',' << d.phases[0].centroid[2] << ','
+        << d.phases[1].volume << ',' << d.phases[1].centroid[0] << ',' << d.phases[1].centroid[1] << ','
+        << d.phases[1].centroid[2] << ',' << report.poisson.iterations << ',' << report.poisson.relative_residual << ','
+        << omp_get_wtime() - wall_start;
+    if (structure) structure->write_csv_values(csv, points);
+    csv << '\n';
+    if (sections) structure->write_sections_row(sections_csv);
+  };
   auto write_output = [&]() {
     if (!options.write_fields) return;
     const double t0 = omp_get_wtime();
+    const long step = solver.state().step;
+    const double time = solver.state().time;
     char name[64];
-    std::snprintf(name, sizeof name, "fields_%06ld.vti", solver.state().step);
+    std::snprintf(name, sizeof name, "fields_%06ld.vti", step);
     write_fields_vti((dir / name).string(), solver);
-    field_entries.push_back({solver.state().time, name});
+    field_entries.push_back({time, name});
     write_pvd((dir / "fields.pvd").string(), field_entries);
-    std::snprintf(name, sizeof name, "surface_%06ld.vtp", solver.state().step);
-    write_zero_level_set_vtp((dir / name).string(), grid, solver.state().level_set);
-    surface_entries.push_back({solver.state().time, name});
-    write_pvd((dir / "surface.pvd").string(), surface_entries);
+    if (two_phase) {
+      std::snprintf(name, sizeof name, "surface_%06ld.vtp", step);
+      write_zero_level_set_vtp((dir / name).string(), grid, solver.state().level_set);
+      surface_entries.push_back({time, name});
+      write_pvd((dir / "surface.pvd").string(), surface_entries);
+    }
+    if (structure) {
+      std::snprintf(name, sizeof name, "structure_%06ld.vtu", step);
+      structure->write_frame((dir / name).string());
+      structure_entries.push_back({time, name});
+      write_pvd((dir / "structure.pvd").string(), structure_entries);
+    }
+    std::vector<const std::vector<PvdEntry>*> parts{&field_entries};
+    if (two_phase) parts.push_back(&surface_entries);
+    if (structure) parts.push_back(&structure_entries);
+    write_pvd_parts((dir / "run.pvd").string(), parts);
     if (c.output.png_slice) {
-      std::snprintf(name, sizeof name, "slice_%06ld.png", solver.state().step);
+      std::snprintf(name, sizeof name, "slice_%06ld.png", step);
       write_slice_png((dir / name).string(), solver, c.output.png_axis, c.output.png_position, c.output.png_field);
+    }
+    if (c.output.midplane) {
+      std::snprintf(name, sizeof name, "midplane_%06ld.dat", step);
+      static const geom::Points3 no_positions;
+      static const std::vector<StructureFace> no_faces;
+      write_midplane_frame((dir / name).string(), solver, c.output.midplane_axis, c.output.midplane_position,
+                           structure ? structure->positions() : no_positions, structure ? structure->boundary() : no_faces);
+      frames_csv << step << ',' << time << ',' << name << '\n' << std::flush;
     }
     summary.output_seconds += omp_get_wtime() - t0;
   };
   auto write_checkpoint_now = [&]() {
     const double t0 = omp_get_wtime();
+    csv.flush();
+    if (sections) sections_csv.flush();
+    // Structure first: a fluid checkpoint on disk always has its structure partner.
+    if (structure) structure->write_checkpoint(structure_checkpoint_path(checkpoint_path));
     write_checkpoint(checkpoint_path, grid, solver.state());
     summary.last_checkpoint = checkpoint_path;
     summary.output_seconds += omp_get_wtime() - t0;
   };
-  if (options.restart_file.empty()) write_output();
+  if (!restart) {
+    write_rows(0, "initial", StepReport{}, 0);
+    write_output();
+  }
   summary.setup_seconds = omp_get_wtime() - wall_start;
   summary.output_seconds = 0;  // output inside the time loop only; the first one is setup
 
@@ -152,10 +256,20 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
                      solver.state().step, solver.state().time, checkpoint_path.c_str());
       break;
     }
-    const auto [dt, limit] = solver.compute_dt(c.end_time);
+    auto [dt, limit] = solver.compute_dt(c.end_time);
+    if (structure) {
+      const double structure_dt = structure->stable_dt();
+      if (structure_dt < dt) dt = structure_dt, limit = DtLimit::Structure;
+    }
     StepReport report;
+    IBFEStepReport structure_report;
     try {
-      report = solver.step(dt);
+      if (structure) {
+        structure_report = structure->step(dt);
+        report = structure_report.fluid;
+      } else {
+        report = solver.step(dt);
+      }
     } catch (const std::exception& e) {
       csv.flush();
       throw std::runtime_error(std::string(e.what()) + "; last checkpoint: " +
@@ -165,13 +279,7 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
     summary.poisson_iterations += report.poisson.iterations;
     const FlowState& s = solver.state();
     const double io0 = omp_get_wtime();
-    const Diagnostics d = solver.diagnostics();
-    csv << s.step << ',' << s.time << ',' << dt << ',' << to_string(limit) << ',' << d.kinetic_energy << ','
-        << d.max_speed << ',' << report.max_divergence << ',' << d.phases[0].volume << ',' << d.phases[0].centroid[0]
-        << ',' << d.phases[0].centroid[1] << ',' << d.phases[0].centroid[2] << ',' << d.phases[1].volume << ','
-        << d.phases[1].centroid[0] << ',' << d.phases[1].centroid[1] << ',' << d.phases[1].centroid[2] << ','
-        << report.poisson.iterations << ',' << report.poisson.relative_residual << ',' << omp_get_wtime() - wall_start
-        << '\n';
+    write_rows(dt, to_string(limit), report, structure_report.interaction_points);
     summary.output_seconds += omp_get_wtime() - io0;
     if (report.poisson.iterations >= c.flow.poisson_max_iterations && !options.quiet)
       std::fprintf(stderr, "\nwarning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)\n",
@@ -190,9 +298,10 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
     if (!options.quiet && (now - last_progress_wall > 1.0 || last)) {
       const double done = (s.time - t_start) / (c.end_time - t_start);
       const double eta = done > 0 ? (now - wall_start) * (1 - done) / done : NAN;
-      std::fprintf(stderr, "\r[run] step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)  %5.1f%%  ETA %s   ", s.step, s.time,
-                   dt, to_string(limit).c_str(), report.poisson.iterations, report.poisson.relative_residual,
-                   100 * (s.time / c.end_time), clock_text(eta).c_str());
+      std::fprintf(stderr, "\r[run] step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)", s.step, s.time, dt,
+                   to_string(limit).c_str(), report.poisson.iterations, report.poisson.relative_residual);
+      if (structure) std::fprintf(stderr, "  min J %.3f", structure_report.min_J);
+      std::fprintf(stderr, "  %5.1f%%  ETA %s   ", 100 * (s.time / c.end_time), clock_text(eta).c_str());
       last_progress_wall = now;
     }
   }
@@ -201,7 +310,13 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
   summary.final_step = solver.state().step;
   summary.final_time = solver.state().time;
   summary.times = solver.times();
+  if (structure) summary.structure_times = structure->coupling().times();
   summary.wall_seconds = omp_get_wtime() - wall_start;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  summary.peak_rss_bytes = double(usage.ru_maxrss) * 1024.0;
+  // Only a finished run gets a summary: its presence tells a pipeline the run is complete.
+  if (!summary.stopped_by_signal) write_run_summary((dir / "run_summary.json").string(), summary, grid);
   return summary;
 }
 
