@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "libgeom/cad/gmsh_session.hpp"
 #include "libgeom/cad/model_cad.hpp"
@@ -59,6 +61,21 @@ void print_table1(const char* title, const Table1Figures& t) {
   std::printf("  CM / LM thickness  %6.3f / %.3f mm (paper 2.75 / 2.75)\n", 1e3 * t.cm_thickness, 1e3 * t.lm_thickness);
 }
 
+// The KEY=VALUE assignments of an overrides file {"mesh.size": 0.006, ...}.
+std::vector<std::string> overrides_from_file(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": invalid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(path + ": must be a JSON object of \"KEY\": VALUE overrides");
+  std::vector<std::string> out;
+  for (const auto& [key, value] : j.items()) out.push_back(key + "=" + value.dump());
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +92,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"stomach", "esophagus", "combined"}))
       ->capture_default_str();
   app.add_option("--mesh-size", mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size")->check(CLI::PositiveNumber);
+  std::string set_file;
+  app.add_option("--set-file", set_file, "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
+      ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "Override any parameter, KEY=VALUE with a dotted path, e.g. stomach.cm_thickness=0.003 (repeatable)");
   app.add_option("--surface-format", surface_format, "Format of the exported surfaces")
       ->check(CLI::IsMember({"stl", "stl-ascii", "obj", "ply"}))
@@ -87,6 +107,10 @@ int main(int argc, char** argv) {
 
   try {
     // 2. Read and validate the parameters; echo what was resolved.
+    if (!set_file.empty()) {
+      const std::vector<std::string> preset = overrides_from_file(set_file);
+      overrides.insert(overrides.begin(), preset.begin(), preset.end());
+    }
     if (mesh_size > 0) overrides.push_back("mesh.size=" + std::to_string(mesh_size));
     const GeometryParams params = read_geometry_params(params_path, overrides);
     const ModelKind kind = model_kind_from_string(model_name);

@@ -1,0 +1,63 @@
+# Example 1 of Acharya et al. end to end: gastric peristalsis in the closed stomach.
+#   make -C pipelines peristalsis [PRESET=demo|standard|paper]
+# Chain (each a file target on its inputs, so editing one parameter file re-runs only the
+# stages after it):
+#   1. geometry  stomach-geom: the stomach alone (dome closed, open only at the duodenal end
+#                beyond the pylorus), data/stomach.json + data/peristalsis/$(PRESET).geometry.json
+#   2. fibers    fiber-assign: CM circular, LM longitudinal fibers, activation planes
+#   3. case      data/peristalsis/$(PRESET).case.json with the run's paths filled in, resolved
+#                by `gisim check` (grid sized around the structure, materials and Table 2
+#                inlined): case.json is kept beside the outputs and reproduces the run
+#   4. run       gisim run; an interrupted run resumes from its last checkpoint as long as
+#                case.json has not changed since
+#   5. report    summary.md/json (the paper's observations, the cost), plots and the six
+#                Figure 7 stages as PNGs (gnuplot, no display needed)
+# Presets: demo (6 mm mesh, h = 5 mm; the default pipeline, ~10 min on 2 cores), standard
+# (3 mm mesh, h = 2.5 mm), paper (2 mm mesh, h = 1.5 mm, the published grid spacing).
+PRESET ?= demo
+PERISTALSIS_PRESETS := demo standard paper
+ifeq ($(filter $(PRESET),$(PERISTALSIS_PRESETS)),)
+$(error PRESET=$(PRESET): allowed presets are $(PERISTALSIS_PRESETS))
+endif
+PERI_DIR      := $(RESULTS)/peristalsis/$(PRESET)
+PERI_PRESET   := $(DATA)/peristalsis/$(PRESET)
+PERI_SIM      := $(PERI_DIR)/run
+PERI_PICTURES := $(PERI_DIR)/pictures
+
+$(PERI_DIR)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(BIN)/stomach-geom
+	$(BIN)/stomach-geom --params $(DATA)/stomach.json --set-file $(PERI_PRESET).geometry.json --model stomach \
+	  --out $(PERI_DIR)/geometry --quiet
+
+$(PERI_DIR)/fibers/stomach_fibers.vtu: $(PERI_DIR)/geometry/stomach.msh $(BIN)/fiber-assign $(DATA)/fibers.json $(DATA)/lm_guide_curves.json
+	$(BIN)/fiber-assign --mesh $< --planes $(PERI_DIR)/geometry/planes.json --params $(DATA)/fibers.json \
+	  --guide-curves $(DATA)/lm_guide_curves.json --out $(PERI_DIR)/fibers --quiet
+
+$(PERI_DIR)/case.json: $(PERI_PRESET).case.json $(PERI_DIR)/fibers/stomach_fibers.vtu $(DATA)/materials.json \
+                       $(DATA)/activation_table2.json $(BIN)/gisim
+	sed -e 's|@RUN@|$(PERI_DIR)|g' -e 's|@DATA@|$(DATA)|g' $< > $(PERI_DIR)/case.input.json
+	$(BIN)/gisim check $(PERI_DIR)/case.input.json > $@.tmp && mv $@.tmp $@ && rm $(PERI_DIR)/case.input.json
+
+# run_summary.json appears only when the run finished, so an interrupted run re-enters here
+# and resumes; a checkpoint older than case.json belongs to other parameters and is dropped.
+$(PERI_SIM)/run_summary.json: $(PERI_DIR)/case.json
+	@if [ -f $(PERI_SIM)/checkpoint.bin ] && [ $(PERI_SIM)/checkpoint.bin -nt $< ]; then \
+	  echo "peristalsis: resuming from $(PERI_SIM)/checkpoint.bin"; \
+	  $(TIMEIT) $(BIN)/gisim run $< --out $(PERI_SIM) --restart $(PERI_SIM)/checkpoint.bin; \
+	else \
+	  rm -rf $(PERI_SIM); $(TIMEIT) $(BIN)/gisim run $< --out $(PERI_SIM); \
+	fi
+
+$(PERI_DIR)/summary.md: $(PERI_SIM)/run_summary.json
+	$(BIN)/gisim report $(PERI_SIM) --activation $(DATA)/activation_table2.json --out $(PERI_DIR)
+
+$(PERI_PICTURES)/stage_1_pylorus_closed.png: $(PERI_SIM)/run_summary.json $(REPO)/pipelines/peristalsis_frames.sh \
+                                             $(REPO)/pipelines/peristalsis_frame.gp $(REPO)/pipelines/peristalsis_plots.gp
+	mkdir -p $(PERI_PICTURES)
+	gnuplot -e "dir='$(PERI_SIM)'; out='$(PERI_PICTURES)/peristalsis'" $(REPO)/pipelines/peristalsis_plots.gp
+	sh $(REPO)/pipelines/peristalsis_frames.sh $(PERI_SIM) $(PERI_PICTURES)
+
+.PHONY: peristalsis
+peristalsis: $(PERI_DIR)/summary.md $(PERI_PICTURES)/stage_1_pylorus_closed.png
+	@echo "peristalsis ($(PRESET)): open $(PERI_SIM)/run.pvd in ParaView; summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/"
+
+PIPELINE_TARGETS += peristalsis
