@@ -32,9 +32,10 @@ $(PERI_DIR)/fibers/stomach_fibers.vtu: $(PERI_DIR)/geometry/stomach.msh $(BIN)/f
 	$(BIN)/fiber-assign --mesh $< --planes $(PERI_DIR)/geometry/planes.json --params $(DATA)/fibers.json \
 	  --guide-curves $(DATA)/lm_guide_curves.json --out $(PERI_DIR)/fibers --quiet
 
+# gisim is order-only here: rebuilding the solver does not throw away a finished run.
 $(PERI_DIR)/case.json: $(PERI_PRESET).case.json $(PERI_DIR)/fibers/stomach_fibers.vtu $(DATA)/materials.json \
-                       $(DATA)/activation_table2.json $(BIN)/gisim
-	sed -e 's|@RUN@|$(PERI_DIR)|g' -e 's|@DATA@|$(DATA)|g' $< > $(PERI_DIR)/case.input.json
+                       $(DATA)/activation_table2.json | $(BIN)/gisim
+	sed -e 's|@RUN@|$(PERI_DIR)|g' -e 's|@DATA@|$(DATA)|g' $(PERI_PRESET).case.json > $(PERI_DIR)/case.input.json
 	$(BIN)/gisim check $(PERI_DIR)/case.input.json > $@.tmp && mv $@.tmp $@ && rm $(PERI_DIR)/case.input.json
 
 # run_summary.json appears only when the run finished, so an interrupted run re-enters here

@@ -13,6 +13,7 @@
 //  BSPLINE_3 quadratic B-spline (support 3 cells):
 //            |r| < 1/2: 3/4 - r^2;  |r| < 3/2: (3/2 - |r|)^2 / 2
 //            reproduces polynomials up to degree 2: second moment sum (r - i)^2 phi = 1/4.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -36,6 +37,19 @@ double kernel_value(DeltaKernel kernel, double r);
 /// The stencil of a point at index coordinate s (grid node i sits at s = i): first index i0 and
 /// weights w[m] = phi(s - (i0 + m)) for m < kernel_width(kernel).
 inline int kernel_stencil(DeltaKernel kernel, double s, std::array<double, kMaxKernelWidth>& w) {
+  if (kernel == DeltaKernel::IB_4) {
+    // The four IB_4 weights share one square root: with r = s - floor(s) and
+    // q = sqrt(1 + 4r - 4r^2), phi at distances 1 + r, r, 1 - r, 2 - r is
+    // (3 - 2r - q)/8, (3 - 2r + q)/8, (1 + 2r + q)/8, (1 + 2r - q)/8 (profiling: the per-weight
+    // evaluation was a quarter of a coupled step).
+    const double base = std::floor(s), r = s - base;
+    const double q = std::sqrt(std::max(0.0, 1 + 4 * r - 4 * r * r));
+    w[0] = (3 - 2 * r - q) / 8;
+    w[1] = (3 - 2 * r + q) / 8;
+    w[2] = (1 + 2 * r + q) / 8;
+    w[3] = (1 + 2 * r - q) / 8;
+    return static_cast<int>(base) - 1;
+  }
   const int width = kernel_width(kernel);
   const int i0 = width % 2 == 0 ? static_cast<int>(std::floor(s)) - width / 2 + 1
                                 : static_cast<int>(std::floor(s + 0.5)) - (width - 1) / 2;

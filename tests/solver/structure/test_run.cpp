@@ -1,0 +1,150 @@
+// A whole IBFE run through the case file (gisim run's library path): an open tube whose middle
+// band of circular fibers shortens (an explicit lambda ramp on activation plane 4) in a box
+// sized around it. Checks what a user gets: the band's lumen narrows, no element inverts, the
+// capped cavity volume and the outflow through both open ends balance, every series and CSV is
+// written from step 0, and a run stopped at a checkpoint and restarted ends bit for bit where
+// the uninterrupted run ends.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "../support.hpp"
+#include "case/case.hpp"
+#include "libgeom/io/vtu_io.hpp"
+#include "run/simulation.hpp"
+#include "tube_mesh.hpp"
+
+using namespace gisim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / "gisim_structure_run_test";
+
+// Writes the tube (plane 4 on the band 7 < z < 13 mm), its section plane and schedule, and
+// returns the case.
+nlohmann::json write_tube_case() {
+  fs::remove_all(kDir);
+  fs::create_directories(kDir);
+  test::Tube t = test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
+  const geom::Points3 c = test::centroids(t.s.mesh);
+  for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
+  geom::CellFields fields;
+  fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
+  fields.ints.emplace_back("activation_plane", t.s.activation_plane);
+  fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
+  geom::write_vtu((kDir / "tube.vtu").string(), t.s.mesh, fields);
+  std::ofstream(kDir / "planes.json") << R"({"planes": [
+    {"index": 1, "origin": [0, 0, 0.0015], "normal": [0, 0, 1], "major_axis": [1, 0, 0], "minor_axis": [0, 1, 0], "semi_major": 0.005, "semi_minor": 0.005},
+    {"index": 4, "origin": [0, 0, 0.0101], "normal": [0, 0, 1], "major_axis": [1, 0, 0], "minor_axis": [0, 1, 0], "semi_major": 0.005, "semi_minor": 0.005}]})";
+  std::ofstream(kDir / "activation.json") << R"({"format": "gisim-activation", "version": 1, "planes": [
+    {"plane": 4, "law": "ramp", "times": [0.0, 0.02], "lambda": [1.0, 0.7]}]})";
+  return nlohmann::json::parse(R"({
+    "grid": {"spacing": 0.0015, "margin": 0.006},
+    "fluids": {"inside": {"density": 1000, "viscosity": 0.01}, "outside": {"density": 1000, "viscosity": 0.01}},
+    "gravity": [0, 0, 0],
+    "initial": {"shape": {"type": "half_space", "point": [0, 0, 1], "normal": [0, 0, 1]}},
+    "time": {"end": 0.04},
+    "level_set": {"reinit_interval": 0},
+    "output": {"interval": 0.01, "midplane": {"axis": "y", "position": 0.0}},
+    "structure": {"mesh": "tube.vtu", "activation": "activation.json", "sections": "planes.json", "cfl": 0.9}
+  })");
+}
+
+std::vector<std::vector<double>> read_csv(const fs::path& path, std::vector<std::string>& header) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  header.clear();
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> row;
+    for (std::string f; std::getline(ls, f, ',');) row.push_back(std::atof(f.c_str()));  // text columns read as 0
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST(StructureRun, ActivatedTubeRunsWritesEverythingAndRestartsBitForBit) {
+  const nlohmann::json j = write_tube_case();
+  const std::string case_file = (kDir / "case.json").string();
+  const Case c = parse_case(j, case_file);
+  ASSERT_TRUE(c.structure.has_value());
+  // Grid: the tube's bounds (|x|, |y| <= 7 mm, 0 <= z <= 20 mm) plus 6 mm, whole cells.
+  EXPECT_EQ(c.flow.grid.n[0], 18);
+  EXPECT_EQ(c.flow.grid.n[2], 22);
+
+  RunOptions whole;
+  whole.output_directory = (kDir / "whole").string();
+  whole.quiet = true;
+  const RunSummary s = run_case(c, whole);
+  ASSERT_GT(s.steps, 20);
+
+  std::vector<std::string> dh, sh;
+  const auto diag = read_csv(kDir / "whole" / "diagnostics.csv", dh);
+  const auto sec = read_csv(kDir / "whole" / "sections.csv", sh);
+  ASSERT_EQ(diag.size(), std::size_t(s.steps + 1));  // row 0 is the initial state
+  ASSERT_EQ(sec.size(), diag.size());
+  const std::size_t inverted = column(dh, "inverted_elements"), min_J = column(dh, "min_J");
+  for (const auto& r : diag) {
+    EXPECT_EQ(r[inverted], 0);
+    EXPECT_GT(r[min_J], 0.5);
+  }
+  // The band narrows; the section 5.5 mm beyond its edge changes far less.
+  const std::size_t band = column(sh, "area_4_m2"), away = column(sh, "area_1_m2");
+  const double band_change = 1 - sec.back()[band] / sec.front()[band];
+  const double away_change = std::abs(1 - sec.back()[away] / sec.front()[away]);
+  RecordProperty("band_area_reduction", test::sci(band_change));
+  RecordProperty("area_change_5p5mm_away", test::sci(away_change));
+  EXPECT_GT(band_change, 0.05);
+  EXPECT_LT(away_change, 0.5 * band_change);
+  // The fluid the band squeezes out leaves through the ends: volume change + outflow balance
+  // within 2% of the change (issue 6's figure; the lumen radius is 3.3 cells here).
+  const std::size_t volume = column(dh, "cavity_volume_m3"), outflow = column(dh, "outflow_m3");
+  const double dV = diag.back()[volume] - diag.front()[volume], out = diag.back()[outflow];
+  RecordProperty("cavity_volume_change_m3", test::sci(dV));
+  RecordProperty("outflow_m3", test::sci(out));
+  RecordProperty("balance_relative", test::sci(std::abs(dV + out) / std::abs(dV)));
+  EXPECT_LT(dV, 0);
+  EXPECT_LT(std::abs(dV + out), 0.02 * std::abs(dV));
+
+  for (const char* f : {"structure.pvd", "fields.pvd", "run.pvd", "midplane_frames.csv", "run_summary.json",
+                        "checkpoint.bin", "checkpoint_structure.bin", "structure_000000.vtu"})
+    EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
+  EXPECT_NE(bytes(kDir / "whole" / "run.pvd").find("part=\"1\" file=\"structure_"), std::string::npos);
+  EXPECT_FALSE(fs::exists(kDir / "whole" / "surface.pvd"));  // one fluid: no interface to draw
+
+  // Stop at a checkpoint part way, restart, and compare the final states bit for bit.
+  Case first_part = c;
+  first_part.max_steps = s.steps / 2;
+  RunOptions split = whole;
+  split.output_directory = (kDir / "split").string();
+  run_case(first_part, split);
+  split.restart_file = (kDir / "split" / "checkpoint.bin").string();
+  run_case(c, split);
+  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint.bin"), bytes(kDir / "split" / "checkpoint.bin"));
+  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint_structure.bin"), bytes(kDir / "split" / "checkpoint_structure.bin"));
+  std::vector<std::string> h2;
+  const auto diag2 = read_csv(kDir / "split" / "diagnostics.csv", h2);
+  ASSERT_EQ(diag2.size(), diag.size());
+  EXPECT_EQ(diag2.back()[outflow], diag.back()[outflow]);
+}
