@@ -206,7 +206,9 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
   // 1. The contraction travels.
   TravelObservation& tr = rep.travel;
   tr.lag_tolerance_s = tol.lag_s;
+  tr.min_contraction = tol.min_contraction;
   tr.times_increasing = true;
+  double last_timed = -HUGE_VAL;
   for (std::size_t w = 0; w < wave.size(); ++w) {
     const auto r = static_cast<std::size_t>(std::min_element(relative[w].begin(), relative[w].end()) - relative[w].begin());
     PlaneWave pw;
@@ -215,12 +217,17 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
     pw.t_min_area_s = run.t_s[r];
     pw.lag_s = pw.t_min_area_s - pw.t_avg_s;
     pw.min_relative_area = relative[w][r];
-    if (!tr.planes.empty() && !(pw.t_min_area_s > tr.planes.back().t_min_area_s)) tr.times_increasing = false;
-    tr.max_abs_lag_s = std::max(tr.max_abs_lag_s, std::abs(pw.lag_s));
+    pw.timed = 1 - pw.min_relative_area >= tol.min_contraction;
+    if (pw.timed) {
+      if (!(pw.t_min_area_s > last_timed)) tr.times_increasing = false;
+      last_timed = pw.t_min_area_s;
+      tr.max_abs_lag_s = std::max(tr.max_abs_lag_s, std::abs(pw.lag_s));
+      ++tr.timed_planes;
+    }
     tr.planes.push_back(pw);
   }
-  // Two planes at least: one plane's minimum shows a contraction, not that it travels.
-  tr.pass = tr.planes.size() >= 2 && tr.times_increasing && tr.max_abs_lag_s < tol.lag_s;
+  // Two timed planes at least: one plane's minimum shows a contraction, not that it travels.
+  tr.pass = tr.timed_planes >= 2 && tr.times_increasing && tr.max_abs_lag_s < tol.lag_s;
 
   std::vector<std::size_t> ring(n);  // index into wave of the contracting ring, per row
   for (std::size_t r = 0; r < n; ++r) {
@@ -338,7 +345,7 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
   json planes = json::array(), ring = json::array();
   for (const auto& p : rep.travel.planes)
     planes.push_back({{"plane", p.plane}, {"t_avg_s", p.t_avg_s}, {"t_min_area_s", p.t_min_area_s},
-                      {"lag_s", p.lag_s}, {"min_relative_area", jnum(p.min_relative_area)}});
+                      {"lag_s", p.lag_s}, {"min_relative_area", jnum(p.min_relative_area)}, {"timed", p.timed}});
   for (const auto& r : rep.travel.ring)
     ring.push_back({{"plane", r.plane}, {"t_start_s", r.t_start_s}, {"t_end_s", r.t_end_s}});
   const auto& jet = rep.jet;
@@ -374,6 +381,8 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
        {{"pass", rep.travel.pass},
         {"times_increasing", rep.travel.times_increasing},
         {"max_abs_lag_s", rep.travel.max_abs_lag_s},
+        {"min_contraction", rep.travel.min_contraction},
+        {"timed_planes", rep.travel.timed_planes},
         {"lag_tolerance_s", rep.travel.lag_tolerance_s},
         {"planes", planes},
         {"ring", ring}}},
@@ -424,12 +433,13 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   md << "## 1. The contraction travels: " << verdict(tr.pass) << "\n\n"
      << "Minimum of the relative lumen area A(t)/A(0) per Gaussian-activated plane; pass: times strictly "
         "increasing toward the pylorus and every |lag| < "
-     << num(tr.lag_tolerance_s) << " s (times increasing: " << (tr.times_increasing ? "yes" : "no")
+     << num(tr.lag_tolerance_s) << " s over the planes that narrow by at least " << num(100 * tr.min_contraction)
+     << "% (" << tr.timed_planes << " timed; times increasing: " << (tr.times_increasing ? "yes" : "no")
      << ", max |lag| " << num(tr.max_abs_lag_s) << " s).\n\n"
-     << "| plane | t_avg [s] | time of min area [s] | lag [s] | min A/A0 |\n|---|---|---|---|---|\n";
+     << "| plane | t_avg [s] | time of min area [s] | lag [s] | min A/A0 | timed |\n|---|---|---|---|---|---|\n";
   for (const auto& p : tr.planes)
     md << "| " << p.plane << " | " << num(p.t_avg_s) << " | " << num(p.t_min_area_s) << " | " << num(p.lag_s)
-       << " | " << num(p.min_relative_area) << " |\n";
+       << " | " << num(p.min_relative_area) << " | " << (p.timed ? "yes" : "no (too weak)") << " |\n";
   md << "\nContracting ring (Gaussian plane of smallest A/A0):\n\n| plane | from t [s] | to t [s] |\n|---|---|---|\n";
   for (const auto& r : tr.ring) md << "| " << r.plane << " | " << num(r.t_start_s) << " | " << num(r.t_end_s) << " |\n";
 

@@ -73,6 +73,11 @@ struct ReportTolerances {
   // t_avg; 0.2 s allows that delay while staying below the 0.25 s spacing, so a plane whose
   // minimum came when its neighbour was activated still fails.
   double lag_s = 0.2;
+  // Smallest lumen-area reduction 1 - min A/A0 for a plane's minimum to be timed [-]. A plane
+  // whose lumen barely narrows has a flat area curve whose minimum falls anywhere in the
+  // noise (in the closed, fluid-filled stomach the first, weakest ring, plane 4 at r_max 0.2,
+  // narrows only ~2% at the demo grid); such planes are reported but not timed.
+  double min_contraction = 0.05;
   // The "cavity volume change plus outflow balance within 2%" [-].
   double volume_balance = 0.02;
 };
@@ -84,6 +89,7 @@ struct PlaneWave {
   double t_min_area_s = 0;       ///< time of the row with the smallest A(t)/A(0) [s]
   double lag_s = 0;              ///< t_min_area_s - t_avg_s [s]
   double min_relative_area = 0;  ///< that smallest A(t)/A(0) [-]
+  bool timed = false;            ///< narrowed by at least min_contraction: judged
 };
 
 /// Consecutive rows in which the same plane has the smallest relative area.
@@ -95,10 +101,12 @@ struct RingInterval {
 struct TravelObservation {
   std::vector<PlaneWave> planes;     ///< Gaussian planes present in sections.csv, by index
   std::vector<RingInterval> ring;    ///< the contracting ring (among Gaussian planes) over time
-  bool times_increasing = false;     ///< t_min_area strictly increasing with the plane index
-  double max_abs_lag_s = 0;
+  bool times_increasing = false;     ///< t_min_area strictly increasing with the plane index (timed planes)
+  double max_abs_lag_s = 0;          ///< over the timed planes
   double lag_tolerance_s = 0;
-  bool pass = false;                 ///< at least two planes, increasing, every |lag| < tolerance
+  double min_contraction = 0;
+  int timed_planes = 0;
+  bool pass = false;                 ///< at least two timed planes, increasing, every |lag| < tolerance
 };
 
 struct JetObservation {

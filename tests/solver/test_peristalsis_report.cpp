@@ -38,6 +38,7 @@ constexpr double kOutflowEnd = 5e-6;  // cumulative outflow at t = 3.6 s [m^3]
 struct Synthetic {
   double lag_s = 0.05;                  ///< every Gaussian plane's area minimum at t_avg + lag
   std::map<int, double> plane_lag_s;    ///< per-plane overrides of lag_s
+  std::map<int, double> plane_depth;    ///< per-plane overrides of the dip depth r_max
   double volume_loss_per_outflow = 1;   ///< cavity loses this times the outflow
   int inverted_row = -1;                ///< row with 2 inverted elements and det F = -0.1
   std::string omit_column;              ///< left out of diagnostics.csv
@@ -145,7 +146,7 @@ std::string write_run(const std::string& name, const Synthetic& s) {
       if (p == 12) {
         area = a0 * (1 - 0.7 * std::min(t, 1.0));
       } else if (p >= 4) {
-        area = a0 * (1 - r_max(p) * dip(s, p, t));
+        area = a0 * (1 - (s.plane_depth.count(p) ? s.plane_depth.at(p) : r_max(p)) * dip(s, p, t));
         // Retrograde (-0.02 m/s) at every Gaussian plane for t in [1.5, 3.0] s, forward
         // (+0.01 m/s) otherwise; plane 8 adds a 0.05 m/s retrograde peak at its dip.
         mean = (k >= 300 && k <= 600 ? -0.02 : 0.01) - (p == 8 ? 0.05 * dip(s, 8, t) : 0);
@@ -214,6 +215,21 @@ TEST(PeristalsisReport, LateMinimumFailsTheTravelCheck) {
 
   s.plane_lag_s[6] = 0.35;  // at 2.1 s, after plane 7's minimum: out of order
   EXPECT_FALSE(report_of("order", s).travel.times_increasing);
+}
+
+TEST(PeristalsisReport, PlanesTooWeakToTimeAreReportedNotJudged) {
+  Synthetic s;
+  s.plane_depth[4] = 0.02;   // narrows 2%: below the 5% needed to time its minimum
+  s.plane_lag_s[4] = -0.4;   // and its flat minimum lies far from t_avg
+  const auto& tr = report_of("weak", s).travel;
+  ASSERT_EQ(tr.planes.front().plane, 4);
+  EXPECT_FALSE(tr.planes.front().timed);
+  EXPECT_EQ(tr.timed_planes, 7);
+  EXPECT_NEAR(tr.max_abs_lag_s, 0.05, 1e-9);  // the timed planes' lag only
+  EXPECT_TRUE(tr.pass);
+
+  s.plane_depth[4] = 0.06;   // deep enough to be timed: its 0.4 s lag fails the check
+  EXPECT_FALSE(report_of("weak_timed", s).travel.pass);
 }
 
 TEST(PeristalsisReport, RetrogradeJetAtTheRing) {
