@@ -15,7 +15,7 @@
 # Presets: demo (6 mm mesh, h = 5 mm; the default pipeline, ~10 min on 2 cores), standard
 # (3 mm mesh, h = 2.5 mm), paper (2 mm mesh, h = 1.5 mm, the published grid spacing).
 PRESET ?= demo
-PERISTALSIS_PRESETS := demo standard paper
+PERISTALSIS_PRESETS := demo standard paper smoke
 ifeq ($(filter $(PRESET),$(PERISTALSIS_PRESETS)),)
 $(error PRESET=$(PRESET): allowed presets are $(PERISTALSIS_PRESETS))
 endif

@@ -16,3 +16,21 @@ endforeach()
 # The output test reads the files back with VTK's XML readers, as ParaView does.
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 target_link_libraries(test_solver_output PRIVATE ${VTK_LIBRARIES})
+
+# Example 1 end to end at the smoke preset (8 mm mesh, h = 7 mm; ~3 min on 2 cores): the
+# fixture runs the real pipeline (stomach-geom, fiber-assign, gisim run, gisim report) into
+# the build tree, the test checks the paper's observations in its summary.json.
+set(PERISTALSIS_SMOKE_RESULTS ${CMAKE_BINARY_DIR}/test-output)
+add_test(NAME peristalsis_smoke_run
+  COMMAND sh -c "rm -rf '${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke' && \
+    make --no-print-directory -C '${CMAKE_SOURCE_DIR}/pipelines' peristalsis PRESET=smoke \
+      BUILD='${CMAKE_BINARY_DIR}' RESULTS='${PERISTALSIS_SMOKE_RESULTS}' > '${CMAKE_BINARY_DIR}/peristalsis_smoke.log' 2>&1 || \
+    { tail -n 30 '${CMAKE_BINARY_DIR}/peristalsis_smoke.log'; exit 1; }")
+set_tests_properties(peristalsis_smoke_run PROPERTIES FIXTURES_SETUP peristalsis_smoke TIMEOUT 900
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+add_executable(test_solver_peristalsis_smoke test_peristalsis_smoke.cpp)
+target_link_libraries(test_solver_peristalsis_smoke PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_solver_peristalsis_smoke PRIVATE
+  GISIM_PERISTALSIS_SMOKE="${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke")
+gtest_discover_tests(test_solver_peristalsis_smoke DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS solver FIXTURES_REQUIRED peristalsis_smoke)
