@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
   gisim::RunSummary s;
   try {
     s = gisim::run_case(c, options);
+  } catch (const gisim::CaseError& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gisim: run failed: %s\n", e.what());
     return 2;

@@ -145,7 +145,11 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
   std::unique_ptr<ImmersedStructure> structure;
   if (c.structure) {
     if (!options.quiet) std::fprintf(stderr, "[init] structure from %s\n", c.structure->mesh.c_str());
-    structure = std::make_unique<ImmersedStructure>(*c.structure, solver);
+    try {
+      structure = std::make_unique<ImmersedStructure>(*c.structure, solver);
+    } catch (const std::runtime_error& e) {
+      throw CaseError(e.what());  // a bad mesh, layer or planes file is bad input, not a failed run
+    }
     if (restart) structure->read_checkpoint(structure_checkpoint_path(options.restart_file));
     summary.structure_nodes = long(structure->node_count());
     summary.structure_elements = long(structure->element_count());

@@ -38,7 +38,8 @@ struct RunSummary {
 /// pressure in balance with gravity.
 void set_initial_state(const Case& c, FlowSolver& solver);
 
-/// Runs the case to time.end (or time.max_steps). Throws std::runtime_error on a
+/// Runs the case to time.end (or time.max_steps). Throws CaseError when the structure's files
+/// (mesh, layers, planes) are unusable, std::runtime_error on a
 /// blow-up (or inverted structure elements) with the step, the quantity and the last
 /// checkpoint in the message. Writes into the output directory: diagnostics.csv (row 0 is
 /// the initial state), fields_*.vti + fields.pvd, surface_*.vtp + surface.pvd (two-phase
