@@ -65,9 +65,40 @@ std::vector<SectionPlaneSpec> read_section_planes(const std::string& path) {
   return out;
 }
 
-SectionMonitor::SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall, double h,
-                               double reach)
-    : planes_(std::move(planes)), wall_(std::move(wall)), spacing_(0.5 * h), reach_(reach) {}
+SectionMonitor::SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall,
+                               const geom::Points3& reference, double h, double reach)
+    : wall_(std::move(wall)), spacing_(0.5 * h), reach_(reach) {
+  for (const SectionPlaneSpec& p : planes) {
+    cut(reference, p);
+    if (!segments_.empty()) planes_.push_back(p);
+  }
+}
+
+void SectionMonitor::cut(const geom::Points3& x, const SectionPlaneSpec& pl) {
+  const double radius = reach_ * std::max(pl.semi_major, pl.semi_minor);
+  segments_.clear();
+  for (const auto& t : wall_) {
+    std::array<Eigen::Vector3d, 3> v;
+    std::array<double, 3> d;
+    for (int a = 0; a < 3; ++a) {
+      v[static_cast<std::size_t>(a)] = x.row(t[static_cast<std::size_t>(a)]).transpose();
+      d[static_cast<std::size_t>(a)] = (v[static_cast<std::size_t>(a)] - pl.origin).dot(pl.normal);
+    }
+    std::array<Eigen::Vector3d, 2> cut;
+    int found = 0;
+    for (int a = 0; a < 3 && found < 2; ++a) {
+      const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>((a + 1) % 3);
+      if ((d[i] < 0) != (d[j] < 0)) cut[static_cast<std::size_t>(found++)] = v[i] + (d[i] / (d[i] - d[j])) * (v[j] - v[i]);
+    }
+    if (found != 2) continue;
+    const Eigen::Vector3d mid = 0.5 * (cut[0] + cut[1]) - pl.origin;
+    if (mid.norm() > radius) continue;
+    const Eigen::Vector3d wall_normal = (v[1] - v[0]).cross(v[2] - v[0]);
+    if ((cut[1] - cut[0]).dot(pl.normal.cross(wall_normal)) < 0) std::swap(cut[0], cut[1]);
+    const Eigen::Vector3d a = cut[0] - pl.origin, b = cut[1] - pl.origin;
+    segments_.push_back({a.dot(pl.major_axis), a.dot(pl.minor_axis), b.dot(pl.major_axis), b.dot(pl.minor_axis)});
+  }
+}
 
 void SectionMonitor::measure(const geom::Points3& x, const FaceField& u, const MacInteraction& interaction,
                              std::vector<SectionMeasure>& out) {
@@ -77,28 +108,7 @@ void SectionMonitor::measure(const geom::Points3& x, const FaceField& u, const M
     const double radius = reach_ * std::max(pl.semi_major, pl.semi_minor);
     // 1. Cut the wall: segments in plane coordinates (s along major, t along minor), each
     // directed along normal x wall normal so that every lumen loop runs the same way round.
-    segments_.clear();
-    for (const auto& t : wall_) {
-      std::array<Eigen::Vector3d, 3> v;
-      std::array<double, 3> d;
-      for (int a = 0; a < 3; ++a) {
-        v[static_cast<std::size_t>(a)] = x.row(t[static_cast<std::size_t>(a)]).transpose();
-        d[static_cast<std::size_t>(a)] = (v[static_cast<std::size_t>(a)] - pl.origin).dot(pl.normal);
-      }
-      std::array<Eigen::Vector3d, 2> cut;
-      int found = 0;
-      for (int a = 0; a < 3 && found < 2; ++a) {
-        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>((a + 1) % 3);
-        if ((d[i] < 0) != (d[j] < 0)) cut[static_cast<std::size_t>(found++)] = v[i] + (d[i] / (d[i] - d[j])) * (v[j] - v[i]);
-      }
-      if (found != 2) continue;
-      const Eigen::Vector3d mid = 0.5 * (cut[0] + cut[1]) - pl.origin;
-      if (mid.norm() > radius) continue;
-      const Eigen::Vector3d wall_normal = (v[1] - v[0]).cross(v[2] - v[0]);
-      if ((cut[1] - cut[0]).dot(pl.normal.cross(wall_normal)) < 0) std::swap(cut[0], cut[1]);
-      const Eigen::Vector3d a = cut[0] - pl.origin, b = cut[1] - pl.origin;
-      segments_.push_back({a.dot(pl.major_axis), a.dot(pl.minor_axis), b.dot(pl.major_axis), b.dot(pl.minor_axis)});
-    }
+    cut(x, pl);
     if (segments_.empty()) continue;
     double twice_area = 0;
     for (const auto& s : segments_) twice_area += s[0] * s[3] - s[2] * s[1];

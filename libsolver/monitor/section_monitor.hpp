@@ -34,12 +34,14 @@ struct SectionMeasure {
 
 class SectionMonitor {
  public:
-  /// wall: inner wall triangles (node ids, normals into the cavity); h: grid spacing [m]
-  /// (velocity samples h/2 apart). Only wall pieces within reach * semi_major of a plane's
-  /// origin count for that plane, so a plane does not pick up distant parts of the J-shaped
-  /// stomach it also crosses.
-  SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall, double h,
-                 double reach = 1.3);
+  /// wall: inner wall triangles (node ids, normals into the cavity) at reference positions
+  /// (N x 3 [m]); h: grid spacing [m] (velocity samples h/2 apart). Only wall pieces within
+  /// reach * semi_major of a plane's origin count for that plane, so a plane does not pick up
+  /// distant parts of the J-shaped stomach it also crosses. Planes that do not cut the wall in
+  /// the reference state (e.g. one lying exactly on an open end) are left out: planes() lists
+  /// the ones measured.
+  SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall,
+                 const geom::Points3& reference, double h, double reach = 1.3);
 
   const std::vector<SectionPlaneSpec>& planes() const { return planes_; }
 
@@ -49,6 +51,9 @@ class SectionMonitor {
                std::vector<SectionMeasure>& out);
 
  private:
+  /// Fills segments_ with the wall's cut by plane pl at positions x.
+  void cut(const geom::Points3& x, const SectionPlaneSpec& pl);
+
   std::vector<SectionPlaneSpec> planes_;
   std::vector<std::array<int, 3>> wall_;
   double spacing_, reach_;

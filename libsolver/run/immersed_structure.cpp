@@ -19,7 +19,7 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
   if (!settings.cavity_layers.empty()) {
     cavity_ = std::make_unique<CavityMonitor>(mesh_.mesh, settings.cavity_layers, h, settings.mesh);
     if (!settings.sections.empty())
-      sections_ = std::make_unique<SectionMonitor>(read_section_planes(settings.sections), cavity_->wall(), h);
+      sections_ = std::make_unique<SectionMonitor>(read_section_planes(settings.sections), cavity_->wall(), mesh_.mesh.nodes, h);
   } else if (!settings.sections.empty()) {
     throw std::runtime_error(settings.mesh + ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
   }

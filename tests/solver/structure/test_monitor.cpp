@@ -69,7 +69,7 @@ TEST(SectionMonitor, LumenAreaAndAxialVelocityOfATube) {
   plane.major_axis = Eigen::Vector3d::UnitX();
   plane.minor_axis = Eigen::Vector3d::UnitY();
   plane.semi_major = plane.semi_minor = s.tube.A;
-  SectionMonitor sections({plane}, cavity.wall(), s.p.grid.h);
+  SectionMonitor sections({plane}, cavity.wall(), s.tube.s.mesh.nodes, s.p.grid.h);
   // Poiseuille-like axial velocity u_z = U (1 - (x^2 + y^2)/A^2) on the faces.
   const double U = 0.02, A = s.tube.A;
   FaceField u;
@@ -91,11 +91,12 @@ TEST(SectionMonitor, LumenAreaAndAxialVelocityOfATube) {
   EXPECT_GT(m[0].axial_max, 0.9 * U);
   EXPECT_LT(m[0].axial_min, 0.3 * U);
 
-  // A plane off the tube's end sees no wall.
-  plane.origin.z() = 0.03;
-  SectionMonitor outside({plane}, cavity.wall(), s.p.grid.h);
-  outside.measure(s.tube.s.mesh.nodes, u, interaction, m);
-  EXPECT_EQ(m[0].area, 0.0);
+  // A plane beyond the tube's open end cuts no wall: it is left out.
+  SectionPlaneSpec beyond = plane;
+  beyond.origin.z() = s.tube.L + 1e-6;
+  SectionMonitor outside({beyond, plane}, cavity.wall(), s.tube.s.mesh.nodes, s.p.grid.h);
+  ASSERT_EQ(outside.planes().size(), 1u);
+  EXPECT_EQ(outside.planes()[0].index, 7);
 }
 
 TEST(SectionPlanes, ReadsPlanesJsonAndRejectsBadEntries) {
