@@ -1,12 +1,13 @@
-// Coupled IBFE step (issue 5, verification 3 with a hollow cube instead of a sphere): a closed
-// neo-Hookean box shell filled with and immersed in fluid, started stretched 15% along x at
-// constant volume, relaxes toward its reference shape. The enclosed cavity volume stays within
-// 1% (no leak through the wall) and the total energy, elastic plus fluid kinetic, does not grow
-// (the spread power equals the interpolated power). A run restarted from the fluid and
-// structure checkpoints continues bit for bit.
+// Coupled IBFE step (issue 5, verification 3): a closed neo-Hookean spherical shell filled with
+// and immersed in fluid, started stretched 15% along x into a volume-preserving ellipsoid,
+// relaxes toward a sphere. The enclosed cavity volume stays within 1% (no leak through the
+// wall) and the total energy, elastic plus fluid kinetic, does not grow (the spread power
+// equals the interpolated power). The shell is the hollow cube's tet mesh mapped radially onto
+// a sphere. A run restarted from the fluid and structure checkpoints continues bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -22,8 +23,8 @@ using namespace gisim;
 namespace {
 
 /// Hollow cube: the cells of an n^3 grid of spacing d centred at the origin that lie within
-/// `wall` cells of the outside, each hex split into its 6 Kuhn tets. Returns the mesh with the
-/// inner (cavity) surface as its triangles.
+/// `wall` cells of the outside, each hex split into its 6 Kuhn tets (n even). Returns the mesh
+/// with the inner (cavity) surface as its triangles.
 geom::TetMesh hollow_cube(int n, int wall, double d) {
   geom::TetMesh m;
   auto node = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
@@ -40,12 +41,23 @@ geom::TetMesh hollow_cube(int n, int wall, double d) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         if (!in_wall(i, j, k)) continue;
+        // Kuhn split mirrored per octant: every tet holds the cell's diagonal through the corner
+        // nearest the centre, so the split is symmetric under reflections through the centre
+        // planes (and a radial map of the shell makes no slivers along the cube's edges).
+        const std::array<int, 3> lo{i, j, k};
+        std::array<bool, 3> flip;
+        for (int a = 0; a < 3; ++a) flip[static_cast<std::size_t>(a)] = 2 * lo[static_cast<std::size_t>(a)] < n;
+        auto corner = [&](const std::array<int, 3>& c) {
+          std::array<int, 3> q;
+          for (std::size_t a = 0; a < 3; ++a) q[a] = lo[a] + (flip[a] ? 1 - c[a] : c[a]);
+          return node(q[0], q[1], q[2]);
+        };
         for (const auto& p : perms) {
           std::array<int, 3> c{0, 0, 0};
-          std::array<int, 4> t{node(i, j, k), 0, 0, 0};
+          std::array<int, 4> t{corner(c), 0, 0, 0};
           for (int s = 0; s < 3; ++s) {
             c[static_cast<std::size_t>(p[s])] = 1;
-            t[static_cast<std::size_t>(s + 1)] = node(i + c[0], j + c[1], k + c[2]);
+            t[static_cast<std::size_t>(s + 1)] = corner(c);
           }
           if (geom::tet_signed_volume(m.nodes.row(t[0]).transpose(), m.nodes.row(t[1]).transpose(),
                                       m.nodes.row(t[2]).transpose(), m.nodes.row(t[3]).transpose()) < 0)
@@ -84,9 +96,54 @@ geom::TetMesh hollow_cube(int n, int wall, double d) {
   return m;
 }
 
+/// Spherical shell of inner radius r_in and outer radius r_out: hollow_cube(n, wall, .) with its
+/// unused interior nodes dropped and every node p mapped along p/|p|_2 to the radius
+/// r_in + (|p|_inf - a_in)/(a_out - a_in) (r_out - r_in), a_in and a_out the cube shell's inner
+/// and outer half-widths. The cavity triangles land on the sphere of radius r_in. Every tet
+/// keeps a positive volume (asserted by the caller through min_tet_volume). The mirrored Kuhn
+/// split of hollow_cube matters here: with one split direction everywhere, the cells along half
+/// the cube's edges hold tets on three corners that land on one sphere, slivers of 0.35% of the
+/// mean volume that swing to det F = 0.46..2.3 in the test below; mirrored, the smallest tet
+/// is 43% of the mean at n = 12, wall = 2.
+geom::TetMesh spherical_shell(int n, int wall, double r_in, double r_out) {
+  const double d = 1.0;  // cube spacing; the map only uses |p|_inf / a
+  const geom::TetMesh cube = hollow_cube(n, wall, d);
+  const double a_in = d * (0.5 * n - wall), a_out = d * 0.5 * n;
+  std::vector<int> index(static_cast<std::size_t>(cube.nodes.rows()), -1);
+  int used = 0;
+  for (Eigen::Index e = 0; e < cube.tets.rows(); ++e)
+    for (int a = 0; a < 4; ++a) {
+      int& i = index[static_cast<std::size_t>(cube.tets(e, a))];
+      if (i < 0) i = used++;
+    }
+  geom::TetMesh m = cube;
+  m.nodes.resize(used, 3);
+  for (Eigen::Index v = 0; v < cube.nodes.rows(); ++v) {
+    const int i = index[static_cast<std::size_t>(v)];
+    if (i < 0) continue;
+    const Eigen::RowVector3d p = cube.nodes.row(v);
+    const double t = (p.cwiseAbs().maxCoeff() - a_in) / (a_out - a_in);
+    m.nodes.row(i) = (r_in + t * (r_out - r_in)) * p / p.norm();
+  }
+  for (Eigen::Index e = 0; e < m.tets.rows(); ++e)
+    for (int a = 0; a < 4; ++a) m.tets(e, a) = index[static_cast<std::size_t>(cube.tets(e, a))];
+  for (Eigen::Index t = 0; t < m.tris.rows(); ++t)
+    for (int a = 0; a < 3; ++a) m.tris(t, a) = index[static_cast<std::size_t>(cube.tris(t, a))];
+  return m;
+}
+
+double min_tet_volume(const geom::TetMesh& m) {
+  double v = HUGE_VAL;
+  for (Eigen::Index e = 0; e < m.tets.rows(); ++e)
+    v = std::min(v, geom::tet_signed_volume(m.nodes.row(m.tets(e, 0)).transpose(), m.nodes.row(m.tets(e, 1)).transpose(),
+                                            m.nodes.row(m.tets(e, 2)).transpose(),
+                                            m.nodes.row(m.tets(e, 3)).transpose()));
+  return v;
+}
+
 }  // namespace
 
-TEST(IBFE, StretchedShellRelaxesWithoutLeakOrEnergyGain) {
+TEST(IBFE, StretchedSphericalShellRelaxesWithoutLeakOrEnergyGain) {
   FlowParameters p;
   p.grid.n = {24, 24, 24};
   p.grid.h = 1e-3;
@@ -99,7 +156,9 @@ TEST(IBFE, StretchedShellRelaxesWithoutLeakOrEnergyGain) {
   p.poisson_tolerance = 1e-10;
   FlowSolver fluid(p);
 
-  const geom::TetMesh m = hollow_cube(12, 2, 1e-3);  // 12 mm box, 2 mm wall
+  const double r_in = 4e-3, r_out = 6e-3;  // 12 mm sphere, 2 mm wall
+  const geom::TetMesh m = spherical_shell(12, 2, r_in, r_out);
+  ASSERT_GT(min_tet_volume(m), 0);
   const double C = 400;
   ElasticModel structure(m.nodes, m.tets, geom::Points3::Zero(m.tets.rows(), 3),
                          std::vector<ElementMaterial>(m.tets.rows(), ElementMaterial{C, 0.0, 10 * C, false}));
@@ -108,16 +167,45 @@ TEST(IBFE, StretchedShellRelaxesWithoutLeakOrEnergyGain) {
   for (Eigen::Index i = 0; i < m.nodes.rows(); ++i)
     ib.positions().row(i) << s * m.nodes(i, 0), m.nodes(i, 1) / std::sqrt(s), m.nodes(i, 2) / std::sqrt(s);
   const auto cavity = oriented_boundary_triangles(m.nodes, m.tets, m.tris);
-  const double v_reference = -enclosed_volume(m.nodes, cavity);
-  ASSERT_NEAR(v_reference, std::pow(8e-3, 3), 1e-15);
+  // The inscribed cavity polyhedron falls short of the ball by O((h/r)^2): checks the mapping.
+  const double v_reference = -enclosed_volume(m.nodes, cavity), v_ball = 4.0 / 3.0 * std::acos(-1.0) * std::pow(r_in, 3);
+  ASSERT_LT(v_reference, v_ball);
+  ASSERT_GT(v_reference, 0.97 * v_ball);
   const double v0 = -enclosed_volume(ib.positions(), cavity);
+  // Sphericity of the cavity: spread of its nodes' distances from their centroid over the mean
+  // distance; 0 on the reference sphere, (s - 1/sqrt(s)) / mean = 0.22 stretched. It is not
+  // monotone: the cavity first elongates further (x poles out, equator in; a spread of ~0.33
+  // near step 30, the thick wall's thickness relaxing before its shape, as it seems) while the
+  // shell as a whole (anisotropy below) already rounds; by step 60 it is falling steadily.
+  std::vector<Eigen::Index> cavity_nodes(m.tris.data(), m.tris.data() + m.tris.size());
+  std::sort(cavity_nodes.begin(), cavity_nodes.end());
+  cavity_nodes.erase(std::unique(cavity_nodes.begin(), cavity_nodes.end()), cavity_nodes.end());
+  auto radius_spread = [&](const geom::Points3& x) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (Eigen::Index v : cavity_nodes) c += x.row(v);
+    c /= static_cast<double>(cavity_nodes.size());
+    double lo = HUGE_VAL, hi = 0, sum = 0;
+    for (Eigen::Index v : cavity_nodes) {
+      const double r = (x.row(v) - c).norm();
+      lo = std::min(lo, r), hi = std::max(hi, r), sum += r;
+    }
+    return (hi - lo) / (sum / static_cast<double>(cavity_nodes.size()));
+  };
+  // Shape of the whole shell: variance of the node x over that of y; s^3 = 1.52 stretched, 1 on
+  // the sphere.
+  auto anisotropy = [](const geom::Points3& x) {
+    const Eigen::RowVector3d mean = x.colwise().mean();
+    return (x.col(0).array() - mean(0)).square().sum() / (x.col(1).array() - mean(1)).square().sum();
+  };
+  const double spread0 = radius_spread(ib.positions()), anisotropy0 = anisotropy(ib.positions());
   const double e0 = ib.elastic_energy();
   const double dt = 0.5 * ib.structure_dt(1000);
-  double worst_volume = 0, worst_gain = 0, previous_total = e0;
+  double worst_volume = 0, worst_gain = 0, previous_total = e0, min_J = HUGE_VAL;
   const int steps = 60;
   for (int n = 0; n < steps; ++n) {
     const IBFEStepReport rep = ib.step(dt);
     ASSERT_EQ(rep.inverted, 0);
+    min_J = std::min(min_J, rep.min_J);
     const double v = -enclosed_volume(ib.positions(), cavity);
     worst_volume = std::max(worst_volume, std::abs(v / v0 - 1));
     const double total = ib.elastic_energy() + fluid.diagnostics().kinetic_energy;
@@ -125,23 +213,28 @@ TEST(IBFE, StretchedShellRelaxesWithoutLeakOrEnergyGain) {
     previous_total = total;
   }
   const double e_end = ib.elastic_energy(), k_end = fluid.diagnostics().kinetic_energy;
-  // Shape: variance of the node x over that of y; s^3 = 1.52 stretched, 1 in the reference.
-  auto anisotropy = [](const geom::Points3& x) {
-    const Eigen::RowVector3d mean = x.colwise().mean();
-    return (x.col(0).array() - mean(0)).square().sum() / (x.col(1).array() - mean(1)).square().sum();
-  };
-  const double shape = anisotropy(ib.positions());
+  const double spread = radius_spread(ib.positions()), shape = anisotropy(ib.positions());
   RecordProperty("dt_s", test::sci(dt));
+  RecordProperty("steps", steps);
+  RecordProperty("tets", static_cast<int>(m.tets.rows()));
+  RecordProperty("min_J", test::sci(min_J));
+  const double shell_volume = 4.0 / 3.0 * std::acos(-1.0) * (std::pow(r_out, 3) - std::pow(r_in, 3));
+  RecordProperty("min_tet_volume_over_mean", test::sci(min_tet_volume(m) * m.tets.rows() / shell_volume));
+  RecordProperty("reference_cavity_volume_over_ball", test::sci(v_reference / v_ball));
   RecordProperty("max_cavity_volume_change", test::sci(worst_volume));
   RecordProperty("max_step_energy_gain_over_E0", test::sci(worst_gain));
   RecordProperty("elastic_energy_end_over_E0", test::sci(e_end / e0));
   RecordProperty("total_energy_end_over_E0", test::sci((e_end + k_end) / e0));
+  RecordProperty("cavity_radius_spread_start", test::sci(spread0));
+  RecordProperty("cavity_radius_spread_end", test::sci(spread));
+  RecordProperty("variance_ratio_x_over_y_start", test::sci(anisotropy0));
   RecordProperty("variance_ratio_x_over_y_end", test::sci(shape));
   EXPECT_LT(worst_volume, 0.01);
-  EXPECT_LT(e_end, 0.5 * e0);                 // it did relax
-  EXPECT_LT(shape, 1 + (s * s * s - 1) * 2 / 3);  // at least a third of the way back to the cube
-  EXPECT_LT(e_end + k_end, e0);               // and lost energy overall
-  EXPECT_LT(worst_gain, 1e-3);                // no step creates energy beyond time-stepping error
+  EXPECT_LT(e_end, 0.5 * e0);                      // it did relax
+  EXPECT_LT(shape, 1 + (anisotropy0 - 1) * 2 / 3);  // at least a third of the way back to the sphere
+  EXPECT_LT(spread, spread0 * 2 / 3);              // and so did the cavity surface
+  EXPECT_LT(e_end + k_end, e0);                    // and lost energy overall
+  EXPECT_LT(worst_gain, 1e-3);                     // no step creates energy beyond time-stepping error
 }
 
 TEST(IBFE, RestartFromCheckpointsIsBitForBit) {
