@@ -23,6 +23,24 @@ double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }
 
+bool triangle_plane_cut(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                        const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
+                        std::array<Eigen::Vector3d, 2>& segment) {
+  const std::array<const Eigen::Vector3d*, 3> p{&a, &b, &c};
+  std::array<double, 3> d;
+  for (std::size_t k = 0; k < 3; ++k) d[k] = (*p[k] - origin).dot(normal);
+  std::array<Eigen::Vector3d, 2> hits;
+  int found = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::size_t j = (k + 1) % 3;
+    if ((d[k] < 0) == (d[j] < 0)) continue;
+    hits[static_cast<std::size_t>(found++)] = *p[k] + d[k] / (d[k] - d[j]) * (*p[j] - *p[k]);
+  }
+  if (found != 2) return false;  // sign changes round a triangle come in pairs: 0 or 2
+  segment = hits;
+  return true;
+}
+
 void validate_tet_mesh(const TetMesh& mesh, const std::string& source) {
   auto fail = [&](const std::string& what) {
     throw std::runtime_error(source + ": " + what);

@@ -3,6 +3,7 @@
 // as plain Eigen arrays: the form every gisim library speaks.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,14 @@ struct TetMesh {
 /// Signed volume of tetrahedron (a, b, c, d) [m^3]; positive when (b-a, c-a, d-a) is right-handed.
 double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                          const Eigen::Vector3d& c, const Eigen::Vector3d& d);
+
+/// Where the plane through `origin` with unit `normal` cuts triangle (a, b, c) [m]: the two
+/// points on its edges whose ends lie on opposite sides (a vertex on the plane counts as the
+/// positive side). Returns false, leaving `segment` untouched, when no edge crosses.
+/// The segment runs from the crossing on the earlier edge (ab, bc, ca) to the later one.
+bool triangle_plane_cut(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                        const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
+                        std::array<Eigen::Vector3d, 2>& segment);
 
 /// Checks an untrusted mesh: finite coordinates, indices in range, region/surface ids in range,
 /// no degenerate tets. Throws std::runtime_error naming `source` and the first offending item.

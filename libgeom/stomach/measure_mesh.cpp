@@ -71,17 +71,10 @@ Eigen::Vector3d node(const TetMesh& mesh, int i) { return mesh.nodes.row(i).tran
 std::vector<std::array<Eigen::Vector3d, 2>> cut(const TetMesh& mesh, const std::vector<Face>& faces,
                                                 const Eigen::Vector3d& origin, const Eigen::Vector3d& normal) {
   std::vector<std::array<Eigen::Vector3d, 2>> segments;
-  for (const auto& f : faces) {
-    std::array<Eigen::Vector3d, 3> p{node(mesh, f[0]), node(mesh, f[1]), node(mesh, f[2])};
-    std::array<double, 3> d;
-    for (int k = 0; k < 3; ++k) d[k] = (p[k] - origin).dot(normal);
-    std::vector<Eigen::Vector3d> hits;
-    for (int k = 0; k < 3; ++k) {
-      const int j = (k + 1) % 3;
-      if ((d[k] < 0) != (d[j] < 0)) hits.push_back(p[k] + d[k] / (d[k] - d[j]) * (p[j] - p[k]));
-    }
-    if (hits.size() == 2) segments.push_back({hits[0], hits[1]});
-  }
+  std::array<Eigen::Vector3d, 2> segment;
+  for (const auto& f : faces)
+    if (triangle_plane_cut(node(mesh, f[0]), node(mesh, f[1]), node(mesh, f[2]), origin, normal, segment))
+      segments.push_back(segment);
   return segments;
 }
 

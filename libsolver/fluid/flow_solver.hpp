@@ -90,6 +90,8 @@ class FlowSolver {
   ~FlowSolver();
 
   const FlowParameters& parameters() const { return par_; }
+  /// False for two identical fluids: the level set is then neither advected nor reinitialised.
+  bool two_phase() const { return two_phase_; }
   const Grid& grid() const { return par_.grid; }
   const std::array<FaceBox, 3>& unknown_faces() const { return unknowns_; }
 

@@ -55,20 +55,14 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
       out << '\n';
     }
     out << "\n\n";
+    Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero(), plane_point = Eigen::Vector3d::Zero();
+    plane_normal[axis] = 1;
+    plane_point[axis] = position;
+    std::array<Eigen::Vector3d, 2> cut;
     for (const StructureFace& f : faces) {
-      std::array<Eigen::Vector3d, 3> v;
-      std::array<double, 3> d;
-      for (std::size_t k = 0; k < 3; ++k) {
-        v[k] = x.row(f.nodes[k]).transpose();
-        d[k] = v[k][axis] - position;
-      }
-      int found = 0;
-      std::array<Eigen::Vector3d, 2> cut;
-      for (std::size_t k = 0; k < 3 && found < 2; ++k) {
-        const std::size_t l = (k + 1) % 3;
-        if ((d[k] < 0) != (d[l] < 0)) cut[static_cast<std::size_t>(found++)] = v[k] + (d[k] / (d[k] - d[l])) * (v[l] - v[k]);
-      }
-      if (found != 2) continue;
+      if (!geom::triangle_plane_cut(x.row(f.nodes[0]).transpose(), x.row(f.nodes[1]).transpose(),
+                                    x.row(f.nodes[2]).transpose(), plane_point, plane_normal, cut))
+        continue;
       std::snprintf(line, sizeof line, "%.6e %.6e\n%.6e %.6e\n\n", cut[0][a], cut[0][b], cut[1][a], cut[1][b]);
       out << line;
     }

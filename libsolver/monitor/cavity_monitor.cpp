@@ -169,7 +169,10 @@ double CavityMonitor::outflow_rate(const geom::Points3& x, const geom::Points3& 
     samples += rims_[r].size() * (lattice_offset_[r + 1] - lattice_offset_[r]);
   sample_x_.resize(static_cast<Eigen::Index>(samples), 3);
   std::size_t q = 0;
-  std::vector<Eigen::Vector3d> centres(rims_.size()), centre_v(rims_.size());
+  std::vector<Eigen::Vector3d>& centres = rim_centres_;
+  std::vector<Eigen::Vector3d>& centre_v = rim_centre_velocities_;
+  centres.resize(rims_.size());
+  centre_v.resize(rims_.size());
   for (std::size_t r = 0; r < rims_.size(); ++r) {
     const auto& loop = rims_[r];
     centres[r].setZero();

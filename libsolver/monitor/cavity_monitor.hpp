@@ -47,6 +47,7 @@ class CavityMonitor {
   std::vector<std::array<double, 3>> lattice_; ///< per rim, concatenated: barycentric (rim a, rim b, centre)
   std::vector<std::size_t> lattice_offset_;    ///< rims_.size() + 1 offsets into lattice_
   geom::Points3 sample_x_, sample_u_;          ///< scratch, one row per cap sample
+  std::vector<Eigen::Vector3d> rim_centres_, rim_centre_velocities_;  ///< scratch, one per rim
 };
 
 }  // namespace gisim

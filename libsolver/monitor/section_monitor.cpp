@@ -77,25 +77,15 @@ SectionMonitor::SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector
 void SectionMonitor::cut(const geom::Points3& x, const SectionPlaneSpec& pl) {
   const double radius = reach_ * std::max(pl.semi_major, pl.semi_minor);
   segments_.clear();
+  std::array<Eigen::Vector3d, 2> piece;
   for (const auto& t : wall_) {
-    std::array<Eigen::Vector3d, 3> v;
-    std::array<double, 3> d;
-    for (int a = 0; a < 3; ++a) {
-      v[static_cast<std::size_t>(a)] = x.row(t[static_cast<std::size_t>(a)]).transpose();
-      d[static_cast<std::size_t>(a)] = (v[static_cast<std::size_t>(a)] - pl.origin).dot(pl.normal);
-    }
-    std::array<Eigen::Vector3d, 2> cut;
-    int found = 0;
-    for (int a = 0; a < 3 && found < 2; ++a) {
-      const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>((a + 1) % 3);
-      if ((d[i] < 0) != (d[j] < 0)) cut[static_cast<std::size_t>(found++)] = v[i] + (d[i] / (d[i] - d[j])) * (v[j] - v[i]);
-    }
-    if (found != 2) continue;
-    const Eigen::Vector3d mid = 0.5 * (cut[0] + cut[1]) - pl.origin;
+    const Eigen::Vector3d v0 = x.row(t[0]).transpose(), v1 = x.row(t[1]).transpose(), v2 = x.row(t[2]).transpose();
+    if (!geom::triangle_plane_cut(v0, v1, v2, pl.origin, pl.normal, piece)) continue;
+    const Eigen::Vector3d mid = 0.5 * (piece[0] + piece[1]) - pl.origin;
     if (mid.norm() > radius) continue;
-    const Eigen::Vector3d wall_normal = (v[1] - v[0]).cross(v[2] - v[0]);
-    if ((cut[1] - cut[0]).dot(pl.normal.cross(wall_normal)) < 0) std::swap(cut[0], cut[1]);
-    const Eigen::Vector3d a = cut[0] - pl.origin, b = cut[1] - pl.origin;
+    const Eigen::Vector3d wall_normal = (v1 - v0).cross(v2 - v0);
+    if ((piece[1] - piece[0]).dot(pl.normal.cross(wall_normal)) < 0) std::swap(piece[0], piece[1]);
+    const Eigen::Vector3d a = piece[0] - pl.origin, b = piece[1] - pl.origin;
     segments_.push_back({a.dot(pl.major_axis), a.dot(pl.minor_axis), b.dot(pl.major_axis), b.dot(pl.minor_axis)});
   }
 }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "structure/diagnostics.hpp"
 #include "structure/structure_checkpoint.hpp"
 #include "structure/structure_output.hpp"
 
@@ -24,6 +23,12 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
     throw std::runtime_error(settings.mesh + ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
   }
   boundary_ = boundary_faces(mesh_.mesh.nodes, mesh_.mesh.tets);
+  measure_health();
+}
+
+void ImmersedStructure::measure_health() {
+  model_->element_measures(coupling_->positions(), J_, stretch_);
+  health_ = element_health(J_);
 }
 
 void ImmersedStructure::update_rest_lengths(double t) {
@@ -38,6 +43,7 @@ double ImmersedStructure::stable_dt() const {
 IBFEStepReport ImmersedStructure::step(double dt) {
   update_rest_lengths(fluid_.state().time + 0.5 * dt);
   const IBFEStepReport report = coupling_->step(dt);
+  health_ = {report.min_J, report.inverted};
   if (cavity_) {
     outflow_rate_ = cavity_->outflow_rate(coupling_->midpoint_positions(), coupling_->velocities(),
                                           coupling_->midpoint_fluid_velocity(), coupling_->interaction());
@@ -52,12 +58,10 @@ std::string ImmersedStructure::csv_header() {
 }
 
 void ImmersedStructure::write_csv_values(std::ostream& out, Eigen::Index interaction_points) {
-  model_->element_measures(coupling_->positions(), J_, stretch_);
-  const ElementHealth health = element_health(J_);
   const double density = fluid_.parameters().fluids[1].density;
   out << ',' << (cavity_ ? cavity_->volume(coupling_->positions()) : NAN) << ',' << outflow_rate_ << ',' << outflow_volume_
       << ',' << coupling_->structure_kinetic_energy(density) << ',' << coupling_->elastic_energy() << ','
-      << coupling_->velocities().rowwise().norm().maxCoeff() << ',' << health.min_J << ',' << health.inverted << ','
+      << coupling_->velocities().rowwise().norm().maxCoeff() << ',' << health_.min_J << ',' << health_.inverted << ','
       << interaction_points;
 }
 
@@ -104,6 +108,7 @@ void ImmersedStructure::read_checkpoint(const std::string& path) {
   outflow_volume_ = accumulated[0];
   outflow_rate_ = accumulated[1];
   update_rest_lengths(fluid_.state().time);
+  measure_health();
 }
 
 }  // namespace gisim

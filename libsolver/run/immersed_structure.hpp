@@ -14,6 +14,7 @@
 #include "monitor/cavity_monitor.hpp"
 #include "monitor/section_monitor.hpp"
 #include "structure/boundary_faces.hpp"
+#include "structure/diagnostics.hpp"
 #include "structure/structure_mesh.hpp"
 
 namespace gisim {
@@ -62,6 +63,8 @@ class ImmersedStructure {
 
  private:
   void update_rest_lengths(double t);
+  /// Element health at the current positions from scratch (start and restart; a step reports it).
+  void measure_health();
 
   StructureSettings settings_;
   FlowSolver& fluid_;
@@ -73,6 +76,7 @@ class ImmersedStructure {
   std::vector<StructureFace> boundary_;
   double outflow_rate_ = 0;     ///< [m^3/s], the last step's
   double outflow_volume_ = 0;   ///< [m^3] since t = 0
+  ElementHealth health_;        ///< min det F and inverted elements at the current positions
   Eigen::VectorXd lambda_, J_, stretch_;
   std::vector<SectionMeasure> section_values_;
 };

@@ -128,15 +128,13 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
   const std::string sections_path = (dir / "sections.csv").string();
   const std::string frames_path = (dir / "midplane_frames.csv").string();
   const bool restart = !options.restart_file.empty();
-  // A homogeneous fluid has no interface worth drawing.
-  const bool two_phase = c.flow.fluids[0].density != c.flow.fluids[1].density ||
-                         c.flow.fluids[0].viscosity != c.flow.fluids[1].viscosity;
 
   if (!options.quiet)
     std::fprintf(stderr, "[init] %s\n", !restart ? "level set from the initial shape, hydrostatic pressure"
                                                  : ("state from " + options.restart_file).c_str());
   FlowSolver solver(c.flow);
   const Grid& grid = solver.grid();
+  const bool two_phase = solver.two_phase();  // a homogeneous fluid has no interface to draw
   if (!restart) set_initial_state(c, solver);
   else {
     read_checkpoint(options.restart_file, grid, solver.state());

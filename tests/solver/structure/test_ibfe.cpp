@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 
+#include "../support.hpp"
 #include "coupling/ibfe_coupling.hpp"
 #include "io/checkpoint.hpp"
 #include "structure/structure_checkpoint.hpp"
@@ -141,19 +142,18 @@ double min_tet_volume(const geom::TetMesh& m) {
   return v;
 }
 
+// Periodic box of n^3 cells of 1 mm centred at the origin, filled with the paper's fluid.
+FlowParameters water_box(int n) {
+  FlowParameters p = test::periodic_box(n, n, n, 1e-3);
+  p.grid.lower = {-0.5e-3 * n, -0.5e-3 * n, -0.5e-3 * n};
+  p.fluids[0] = p.fluids[1] = FluidProperties{1000.0, 0.01};
+  return p;
+}
+
 }  // namespace
 
 TEST(IBFE, StretchedSphericalShellRelaxesWithoutLeakOrEnergyGain) {
-  FlowParameters p;
-  p.grid.n = {24, 24, 24};
-  p.grid.h = 1e-3;
-  p.grid.lower = {-0.012, -0.012, -0.012};
-  for (auto& d : p.boundaries.side)
-    for (auto& s : d) s.kind = BoundaryKind::Periodic;
-  p.gravity.setZero();
-  p.fluids[0] = p.fluids[1] = FluidProperties{1000.0, 0.01};
-  p.reinit_interval = 0;
-  p.poisson_tolerance = 1e-10;
+  FlowParameters p = water_box(24);
   FlowSolver fluid(p);
 
   const double r_in = 4e-3, r_out = 6e-3;  // 12 mm sphere, 2 mm wall
@@ -238,15 +238,7 @@ TEST(IBFE, StretchedSphericalShellRelaxesWithoutLeakOrEnergyGain) {
 }
 
 TEST(IBFE, RestartFromCheckpointsIsBitForBit) {
-  FlowParameters p;
-  p.grid.n = {16, 16, 16};
-  p.grid.h = 1e-3;
-  p.grid.lower = {-0.008, -0.008, -0.008};
-  for (auto& d : p.boundaries.side)
-    for (auto& s : d) s.kind = BoundaryKind::Periodic;
-  p.gravity.setZero();
-  p.fluids[0] = p.fluids[1] = FluidProperties{1000.0, 0.01};
-  p.reinit_interval = 0;
+  const FlowParameters p = water_box(16);
   const geom::TetMesh m = hollow_cube(6, 1, 1e-3);
   const std::vector<ElementMaterial> mats(m.tets.rows(), ElementMaterial{400, 0.0, 4000, false});
   const geom::Points3 no_fiber = geom::Points3::Zero(m.tets.rows(), 3);

@@ -26,6 +26,7 @@
 
 #include "coupling/ibfe_coupling.hpp"
 #include "structure/static_solve.hpp"
+#include "../support.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
@@ -102,16 +103,10 @@ std::vector<char> rigid_motion_constraints(const SymmetricTube& t) {
   return fixed;
 }
 
-FlowParameters periodic_box(int nxy, int nz, double h, double mu) {
-  FlowParameters p;
-  p.grid.n = {nxy, nxy, nz};
-  p.grid.h = h;
+FlowParameters centred_box(int nxy, int nz, double h, double mu) {
+  FlowParameters p = test::periodic_box(nxy, nxy, nz, h);
   p.grid.lower = {-0.5 * nxy * h, -0.5 * nxy * h, -0.5 * nz * h};
-  for (auto& d : p.boundaries.side)
-    for (auto& s : d) s.kind = BoundaryKind::Periodic;
-  p.gravity.setZero();
   p.fluids[0] = p.fluids[1] = FluidProperties{1000.0, mu};
-  p.reinit_interval = 0;
   p.poisson_tolerance = 1e-8;
   return p;
 }
@@ -151,7 +146,7 @@ TEST(IBFETube, DilationUnderInnerTractionMatchesTheStaticSolve) {
   ASSERT_TRUE(srep.converged) << "residual " << srep.residual;
   const double a_static = ring_radius(t, xs, 0), end_static = ring_radius(t, xs, 5);
 
-  FlowSolver fluid(periodic_box(16, 16, kH, kMu));  // 20 mm box: 5 mm between periodic images
+  FlowSolver fluid(centred_box(16, 16, kH, kMu));  // 20 mm box: 5 mm between periodic images
   ElasticModel model(m.nodes, m.tets, no_fiber, mats);
   IBFECoupling ib(fluid, model, coupling_options());
   ib.set_pressure_load(&load);
@@ -232,7 +227,7 @@ TEST(IBFETube, ActivatedBandNarrowsTheLumenOnlyThere) {
   ASSERT_TRUE(srep.converged) << "residual " << srep.residual;
   const Measures st = measure(static_model, xs);
 
-  FlowSolver fluid(periodic_box(16, 28, kH, kMu));  // 35 mm long: 11 mm between the tube's images
+  FlowSolver fluid(centred_box(16, 28, kH, kMu));  // 35 mm long: 11 mm between the tube's images
   ElasticModel model(m.nodes, m.tets, t.s.fiber, mats);
   model.set_fiber_rest_lengths(lambda);
   IBFECoupling ib(fluid, model, coupling_options());
