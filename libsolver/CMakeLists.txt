@@ -1,4 +1,4 @@
-# gisim_solver: multiphase incompressible flow core (issue 4).
+# gisim_solver: multiphase incompressible flow core.
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage FiltersCore)
 find_path(HYPRE_INCLUDE_DIR HYPRE_struct_ls.h PATH_SUFFIXES hypre REQUIRED)
@@ -8,7 +8,7 @@ find_library(HYPRE_LIBRARY NAMES HYPRE REQUIRED)
 # structure, activation, coupling), each added without touching this list.
 file(GLOB_RECURSE SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(gisim_solver ${SOLVER_SOURCES})
-target_include_directories(gisim_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gisim_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(gisim_solver PRIVATE ${HYPRE_INCLUDE_DIR})
 # gisim_geom: the structure reads the fiber .vtu that fiber-assign writes.
 target_link_libraries(gisim_solver

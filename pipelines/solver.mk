@@ -1,4 +1,4 @@
-# Flow core (gisim, issue 4).
+# Flow core (gisim).
 #   make -C pipelines fluid-example   the two-fluid example (heavy bolus drop) into $(RESULTS)/fluid/bolus_drop
 #   make -C pipelines bench-fluid     throughput of a 3D two-phase problem (density ratio 1000)
 # bench-fluid runs data/cases/bench_fluid_{64,128}.json (water drop and wavy water layer in

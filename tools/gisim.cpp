@@ -18,9 +18,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "analysis/peristalsis_report.hpp"
-#include "case/case.hpp"
-#include "run/simulation.hpp"
+#include "libsolver/analysis/peristalsis_report.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/run/simulation.hpp"
 
 namespace {
 
@@ -72,12 +72,12 @@ int main(int argc, char** argv) {
 
   if (report->parsed()) {
     try {
-      const gisim::PeristalsisRun r = gisim::read_peristalsis_run(run_dir);
-      const gisim::PeristalsisReport rep =
-          gisim::compute_peristalsis_report(r, gisim::ActivationSchedule::load(activation_path));
+      const gisim::solver::PeristalsisRun r = gisim::solver::read_peristalsis_run(run_dir);
+      const gisim::solver::PeristalsisReport rep =
+          gisim::solver::compute_peristalsis_report(r, gisim::solver::ActivationSchedule::load(activation_path));
       if (report_dir.empty()) report_dir = run_dir;
       std::filesystem::create_directories(report_dir);
-      gisim::write_peristalsis_summary(rep, report_dir);
+      gisim::solver::write_peristalsis_summary(rep, report_dir);
       std::printf("gisim report: %s/summary.md: observations %s\n", report_dir.c_str(), rep.pass() ? "all pass" : "NOT all pass");
       return 0;
     } catch (const std::exception& e) {
@@ -87,15 +87,15 @@ int main(int argc, char** argv) {
   }
 
   // 2. Read and validate the case.
-  gisim::Case c;
+  gisim::solver::Case c;
   try {
-    c = gisim::load_case(case_path);
-  } catch (const gisim::CaseError& e) {
+    c = gisim::solver::load_case(case_path);
+  } catch (const gisim::solver::CaseError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 1;
   }
   if (check->parsed()) {
-    std::cout << gisim::to_json(c).dump(2) << std::endl;
+    std::cout << gisim::solver::to_json(c).dump(2) << std::endl;
     return 0;
   }
   if (!restart.empty() && !std::filesystem::exists(restart)) {
@@ -106,9 +106,9 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) out_dir = std::filesystem::path(case_path).stem().string() + "_out";
 
   // 3. Echo every resolved option.
-  const gisim::Grid& g = c.flow.grid;
+  const gisim::solver::Grid& g = c.flow.grid;
   if (!quiet) {
-    std::fprintf(stderr, "[gisim] case %s\n%s\n", case_path.c_str(), gisim::to_json(c).dump(2).c_str());
+    std::fprintf(stderr, "[gisim] case %s\n%s\n", case_path.c_str(), gisim::solver::to_json(c).dump(2).c_str());
     std::fprintf(stderr, "[gisim] out %s  restart %s  threads %d  fields %s  cells %dx%dx%d (h = %.4g m)\n", out_dir.c_str(),
                  restart.empty() ? "(none)" : restart.c_str(), omp_get_max_threads(), no_fields ? "off" : "on", g.n[0],
                  g.n[1], g.n[2], g.h);
@@ -117,16 +117,16 @@ int main(int argc, char** argv) {
   // 4. Run, checkpointing on SIGINT/SIGTERM.
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  gisim::RunOptions options;
+  gisim::solver::RunOptions options;
   options.output_directory = out_dir;
   options.restart_file = restart;
   options.quiet = quiet;
   options.write_fields = !no_fields;
   options.stop_request = &g_stop_signal;
-  gisim::RunSummary s;
+  gisim::solver::RunSummary s;
   try {
-    s = gisim::run_case(c, options);
-  } catch (const gisim::CaseError& e) {
+    s = gisim::solver::run_case(c, options);
+  } catch (const gisim::solver::CaseError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

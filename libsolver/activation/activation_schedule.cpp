@@ -1,13 +1,13 @@
-#include "activation/activation_schedule.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "libgeom/io/json_fields.hpp"
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -169,4 +169,4 @@ void ActivationSchedule::element_rest_lengths(const Eigen::VectorXi& activation_
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

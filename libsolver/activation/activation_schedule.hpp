@@ -25,7 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace gisim {
+namespace gisim::solver {
 
 enum class ActivationLaw { Inactive, Gaussian, Hold, Ramp };
 
@@ -74,4 +74,4 @@ class ActivationSchedule {
   double sigma_ = 1;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "analysis/peristalsis_report.hpp"
+#include "libsolver/analysis/peristalsis_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 
 #include "libgeom/io/json_fields.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -521,4 +521,4 @@ void write_peristalsis_summary(const PeristalsisReport& report, const std::strin
   write_file_atomically(fs::path(out_dir) / "summary.json", summary_json(report).dump(2) + "\n");
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "activation/activation_schedule.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// One section plane's columns of sections.csv, one entry per row.
 struct SectionSeries {
@@ -78,7 +78,7 @@ struct ReportTolerances {
   // noise (in the closed, fluid-filled stomach the first, weakest ring, plane 4 at r_max 0.2,
   // narrows only ~2% at the demo grid); such planes are reported but not timed.
   double min_contraction = 0.05;
-  // The "cavity volume change plus outflow balance within 2%" [-].
+  // The "cavity volume change plus outflow balance within 2%" criterion [-].
   double volume_balance = 0.02;
 };
 
@@ -187,4 +187,4 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
 /// Throws std::runtime_error naming the file when it cannot be written or renamed.
 void write_peristalsis_summary(const PeristalsisReport& report, const std::string& out_dir);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,6 +1,6 @@
-#include "case/case.hpp"
+#include "libsolver/case/case.hpp"
 
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -464,4 +464,4 @@ json to_json(const Case& c) {
   return j;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "activation/activation_schedule.hpp"
-#include "coupling/ibfe_coupling.hpp"
-#include "fluid/flow_solver.hpp"
-#include "io/vtk_output.hpp"
-#include "levelset/shapes.hpp"
-#include "structure/material.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
+#include "libsolver/io/vtk_output.hpp"
+#include "libsolver/levelset/shapes.hpp"
+#include "libsolver/structure/material.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// A one-line validation error: "<file>: <field> = <value>: <problem>".
 struct CaseError : std::runtime_error {
@@ -68,4 +68,4 @@ Case load_case(const std::string& path);
 /// The resolved case (all defaults filled) in the case-file format.
 nlohmann::json to_json(const Case& c);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,8 +1,8 @@
-#include "coupling/delta_kernel.hpp"
+#include "libsolver/coupling/delta_kernel.hpp"
 
 #include <stdexcept>
 
-namespace gisim {
+namespace gisim::solver {
 
 std::string to_string(DeltaKernel kernel) {
   switch (kernel) {
@@ -38,4 +38,4 @@ double kernel_value(DeltaKernel kernel, double r) {
   return 0;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

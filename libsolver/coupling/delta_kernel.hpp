@@ -18,7 +18,7 @@
 #include <cmath>
 #include <string>
 
-namespace gisim {
+namespace gisim::solver {
 
 enum class DeltaKernel { IB_4, IB_3, BSPLINE_3 };
 
@@ -57,4 +57,4 @@ inline int kernel_stencil(DeltaKernel kernel, double s, std::array<double, kMaxK
   return i0;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

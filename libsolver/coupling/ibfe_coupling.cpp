@@ -1,13 +1,13 @@
-#include "coupling/ibfe_coupling.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "structure/diagnostics.hpp"
+#include "libsolver/structure/diagnostics.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 IBFECoupling::IBFECoupling(FlowSolver& fluid, ElasticModel& structure, const IBFEOptions& options)
     : fluid_(fluid),
@@ -94,4 +94,4 @@ IBFEStepReport IBFECoupling::step(double dt) {
   return report;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -15,15 +15,15 @@
 // The structure must stay at least 2 cells inside the grid (see MacInteraction).
 #include <Eigen/Core>
 
-#include "coupling/delta_kernel.hpp"
-#include "coupling/interaction_points.hpp"
-#include "coupling/l2_projection.hpp"
-#include "coupling/mac_interaction.hpp"
-#include "fluid/flow_solver.hpp"
-#include "structure/elastic_model.hpp"
-#include "structure/static_solve.hpp"
+#include "libsolver/coupling/delta_kernel.hpp"
+#include "libsolver/coupling/interaction_points.hpp"
+#include "libsolver/coupling/l2_projection.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
+#include "libsolver/structure/elastic_model.hpp"
+#include "libsolver/structure/static_solve.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct IBFEOptions {
   DeltaKernel kernel = DeltaKernel::IB_4;
@@ -97,4 +97,4 @@ class IBFECoupling {
   IBFETimes times_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

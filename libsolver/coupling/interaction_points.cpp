@@ -1,6 +1,6 @@
-#include "coupling/interaction_points.hpp"
+#include "libsolver/coupling/interaction_points.hpp"
 
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gisim {
+namespace gisim::solver {
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> InteractionPoints::lattice(int n) {
   if (n < 1) throw std::invalid_argument("InteractionPoints::lattice: n must be >= 1");
@@ -148,4 +148,4 @@ void InteractionPoints::point_forces_from_density(const geom::Points3& nodal_den
   for (Eigen::Index q = 0; q < count(); ++q) forces.row(q) *= weights_(q);
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -16,7 +16,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Largest subdivision per element edge (n^3 points per element); beyond it update() throws.
 constexpr int kMaxSubdivision = 24;
@@ -67,4 +67,4 @@ class InteractionPoints {
   std::vector<double> element_sum_;                  ///< M x 12 scratch
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,10 +1,10 @@
-#include "coupling/l2_projection.hpp"
+#include "libsolver/coupling/l2_projection.hpp"
 
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace gisim {
+namespace gisim::solver {
 
 L2Projection::L2Projection(const geom::Tets& tets, Eigen::Index node_count, const Eigen::VectorXd& reference_volumes,
                            MassKind kind, double relative_tolerance)
@@ -79,4 +79,4 @@ int L2Projection::solve(const geom::Points3& rhs, geom::Points3& nodal) {
   return iterations;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

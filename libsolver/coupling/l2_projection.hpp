@@ -13,7 +13,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 enum class MassKind { Consistent, Lumped };
 
@@ -49,4 +49,4 @@ class L2Projection {
   Eigen::VectorXd b_, v_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,10 +1,10 @@
-#include "coupling/mac_interaction.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
 
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -175,4 +175,4 @@ void MacInteraction::spread(const geom::Points3& X, const geom::Points3& F, Face
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -14,12 +14,12 @@
 // walls the structure must stay 2 cells inside (forces on ghost faces are lost there).
 #include <vector>
 
-#include "coupling/delta_kernel.hpp"
-#include "grid/boundary.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/coupling/delta_kernel.hpp"
+#include "libsolver/grid/boundary.hpp"
+#include "libsolver/grid/grid.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Adds every stored entry of f outside the valid index range [0, n) of a periodic direction
 /// onto its periodic image (index mod n) and zeroes it, direction by direction, so spread
@@ -55,4 +55,4 @@ class MacInteraction {
   std::vector<int> slab_start_, slab_fill_, slab_points_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

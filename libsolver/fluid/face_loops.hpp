@@ -2,9 +2,9 @@
 // Iteration over the unknown faces of one velocity component.
 #include <array>
 
-#include "grid/grid.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Index box of the unknown faces of component c: [lo[d], hi[d]) per direction;
 /// along c it comes from face_unknown_range, across it is [0, n).
@@ -23,4 +23,4 @@ void for_each_face(const Grid& grid, const FaceBox& box, Body&& body) {
     }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

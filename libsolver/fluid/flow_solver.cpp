@@ -1,4 +1,4 @@
-#include "fluid/flow_solver.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
 
 #include <omp.h>
 
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "fluid/transport.hpp"
-#include "fluid/viscous.hpp"
+#include "libsolver/fluid/transport.hpp"
+#include "libsolver/fluid/viscous.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 std::string to_string(DtLimit limit) {
   switch (limit) {
@@ -362,4 +362,4 @@ Diagnostics FlowSolver::diagnostics() const {
   return d;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -23,13 +23,13 @@
 #include <memory>
 #include <string>
 
-#include "fluid/face_loops.hpp"
-#include "grid/boundary.hpp"
-#include "grid/grid.hpp"
-#include "levelset/levelset.hpp"
-#include "pressure/poisson.hpp"
+#include "libsolver/fluid/face_loops.hpp"
+#include "libsolver/grid/boundary.hpp"
+#include "libsolver/grid/grid.hpp"
+#include "libsolver/levelset/levelset.hpp"
+#include "libsolver/pressure/poisson.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct FluidProperties {
   double density = 1000;   ///< [kg/m^3]
@@ -147,4 +147,4 @@ class FlowSolver {
   PhaseTimes times_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,8 +1,8 @@
-#include "fluid/transport.hpp"
+#include "libsolver/fluid/transport.hpp"
 
 #include <cmath>
 
-namespace gisim {
+namespace gisim::solver {
 
 double cui_face_value(double U, double C, double D) {
   // Normalised variable c = (C - U)/(D - U), classified without dividing:
@@ -57,4 +57,4 @@ void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, co
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

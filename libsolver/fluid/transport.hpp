@@ -3,10 +3,10 @@
 // the face density and the face momentum are advected with the same mass flux.
 #include <array>
 
-#include "fluid/face_loops.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/fluid/face_loops.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Cubic upwind interpolation (CUI) limited in normalised-variable form: the value
 /// on a control-volume face from the far-upwind U, upwind C and downwind D values.
@@ -23,4 +23,4 @@ void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, co
                     const FaceField& rho, const FaceField& u, Field& flux_rho, Field& flux_m, FaceField& rhs_rho,
                     FaceField& rhs_m);
 
-}  // namespace gisim
+}  // namespace gisim::solver

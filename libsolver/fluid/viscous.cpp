@@ -1,6 +1,6 @@
-#include "fluid/viscous.hpp"
+#include "libsolver/fluid/viscous.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u,
                        const Field& mu, FaceField& rhs) {
@@ -27,4 +27,4 @@ void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns,
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -2,10 +2,10 @@
 // Variable-viscosity stress divergence on the staggered grid.
 #include <array>
 
-#include "fluid/face_loops.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/fluid/face_loops.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Adds div[mu (grad u + grad u^T)] [N/m^3] to rhs at the unknown faces of each
 /// component. u [m/s] on faces, mu [Pa s] at cells, both with ghosts filled. Normal
@@ -14,4 +14,4 @@ namespace gisim {
 void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u,
                        const Field& mu, FaceField& rhs);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,6 +1,6 @@
-#include "grid/boundary.hpp"
+#include "libsolver/grid/boundary.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 std::string to_string(BoundaryKind kind) {
   switch (kind) {
@@ -114,4 +114,4 @@ void fill_velocity_ghosts(const Grid& grid, const Boundaries& bc, FaceField& u) 
     }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

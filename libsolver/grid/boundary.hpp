@@ -3,9 +3,9 @@
 #include <array>
 #include <string>
 
-#include "grid/grid.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 enum class BoundaryKind { NoSlip, FreeSlip, Periodic, Inflow, Outflow };
 
@@ -48,4 +48,4 @@ void fill_pressure_ghosts(const Grid& grid, const Boundaries& bc, Field& p);
 /// Ghost layers of a face-centred scalar (face density): even reflection or wrap.
 void fill_face_scalar_ghosts(const Grid& grid, const Boundaries& bc, FaceField& q);
 
-}  // namespace gisim
+}  // namespace gisim::solver

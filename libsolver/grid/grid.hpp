@@ -12,7 +12,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Number of ghost layers: WENO5 needs 3 upwind cells.
 constexpr int kGhost = 3;
@@ -59,4 +59,4 @@ struct FaceField {
 
 inline Field make_field(const Grid& g, double value = 0) { return Field(g.size(), value); }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,13 +1,13 @@
-#include "io/checkpoint.hpp"
+#include "libsolver/io/checkpoint.hpp"
 
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 
-#include "io/vtk_output.hpp"
+#include "libsolver/io/vtk_output.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 const char kMagic[8] = {'G', 'I', 'S', 'I', 'M', 'C', 'K', '2'};
@@ -81,4 +81,4 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
   if (!in) throw std::runtime_error(path + ": checkpoint is truncated");
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -3,9 +3,9 @@
 // machine and thread count). Written to "<path>.tmp" and renamed.
 #include <string>
 
-#include "fluid/flow_solver.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Writes the state of a solver on `grid` to `path`.
 void write_checkpoint(const std::string& path, const Grid& grid, const FlowState& state);
@@ -14,4 +14,4 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowState
 /// file and the mismatch if it is not a gisim checkpoint of this grid.
 void read_checkpoint(const std::string& path, const Grid& grid, FlowState& state);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "io/midplane_frame.hpp"
+#include "libsolver/io/midplane_frame.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "io/vtk_output.hpp"
+#include "libsolver/io/vtk_output.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int axis, double position,
                           const geom::Points3& x, const std::vector<StructureFace>& faces) {
@@ -71,4 +71,4 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
   commit_file(tmp, path);
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

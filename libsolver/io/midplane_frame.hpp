@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "fluid/flow_solver.hpp"
-#include "structure/boundary_faces.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
+#include "libsolver/structure/boundary_faces.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Writes the frame to `path` (temporary name, then renamed). axis 0..2 is the slice normal,
 /// position [m] must lie in the grid; x (N x 3 [m]) and faces are the structure's current
@@ -22,4 +22,4 @@ namespace gisim {
 void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int axis, double position,
                           const geom::Points3& x, const std::vector<StructureFace>& faces);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "io/vtk_output.hpp"
+#include "libsolver/io/vtk_output.hpp"
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -20,7 +20,7 @@
 
 #include "libgeom/io/vtk_xml_file.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 void commit_file(const std::string& tmp, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename from " + tmp);
@@ -190,4 +190,4 @@ void write_pvd_parts(const std::string& path, const std::vector<const std::vecto
   commit_file(tmp, path);
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

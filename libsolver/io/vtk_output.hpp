@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "fluid/flow_solver.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Writes the cell-centred fields of the solver's current state to `path` (.vti):
 /// velocity [m/s] (face values averaged to cells), pressure [Pa], density [kg/m^3],
@@ -41,4 +41,4 @@ void write_pvd_parts(const std::string& path, const std::vector<const std::vecto
 /// Renames `tmp` onto `path` (atomic on one file system); throws on failure.
 void commit_file(const std::string& tmp, const std::string& path);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,9 +1,9 @@
-#include "levelset/levelset.hpp"
+#include "libsolver/levelset/levelset.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gisim {
+namespace gisim::solver {
 
 double smoothed_heaviside(double phi, double eps) {
   if (phi <= -eps) return 0.0;
@@ -176,4 +176,4 @@ std::array<PhaseMeasure, 2> phase_measures(const Grid& grid, const Field& phi, d
   return out;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -4,10 +4,10 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "grid/boundary.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/grid/boundary.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Smoothed Heaviside of half-width eps [m]: 0 for phi <= -eps, 1 for phi >= eps,
 /// 1/2 (1 + phi/eps + sin(pi phi/eps)/pi) between.
@@ -39,4 +39,4 @@ struct PhaseMeasure {
 /// indicator, and of the outside phase using H_eps(phi).
 std::array<PhaseMeasure, 2> phase_measures(const Grid& grid, const Field& phi, double eps);
 
-}  // namespace gisim
+}  // namespace gisim::solver

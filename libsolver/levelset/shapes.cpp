@@ -1,9 +1,9 @@
-#include "levelset/shapes.hpp"
+#include "libsolver/levelset/shapes.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gisim {
+namespace gisim::solver {
 
 double signed_distance(const Shape& s, const Eigen::Vector3d& x) {
   switch (s.type) {
@@ -47,4 +47,4 @@ void sample_level_set(const Grid& grid, const Shape& shape, Field& phi) {
       }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -4,9 +4,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "grid/grid.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct Shape {
   enum class Type { HalfSpace, Sphere, Box, Capsule, Union, Difference };
@@ -28,4 +28,4 @@ double signed_distance(const Shape& shape, const Eigen::Vector3d& x);
 /// Samples the shape at every cell centre (ghosts included) into phi [m].
 void sample_level_set(const Grid& grid, const Shape& shape, Field& phi);
 
-}  // namespace gisim
+}  // namespace gisim::solver

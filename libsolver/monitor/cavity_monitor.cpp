@@ -1,4 +1,4 @@
-#include "monitor/cavity_monitor.hpp"
+#include "libsolver/monitor/cavity_monitor.hpp"
 
 #include <Eigen/Geometry>
 
@@ -7,9 +7,9 @@
 #include <map>
 #include <stdexcept>
 
-#include "structure/boundary_faces.hpp"
+#include "libsolver/structure/boundary_faces.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -206,4 +206,4 @@ double CavityMonitor::outflow_rate(const geom::Points3& x, const geom::Points3& 
   return rate;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

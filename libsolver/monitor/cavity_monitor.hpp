@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "coupling/mac_interaction.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
+#include "libsolver/grid/grid.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 class CavityMonitor {
  public:
@@ -50,4 +50,4 @@ class CavityMonitor {
   std::vector<Eigen::Vector3d> rim_centres_, rim_centre_velocities_;  ///< scratch, one per rim
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "monitor/section_monitor.hpp"
+#include "libsolver/monitor/section_monitor.hpp"
 
 #include <Eigen/Geometry>
 
@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -129,4 +129,4 @@ void SectionMonitor::measure(const geom::Points3& x, const FaceField& u, const M
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

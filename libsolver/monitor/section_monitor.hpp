@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "coupling/mac_interaction.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
+#include "libsolver/grid/grid.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct SectionPlaneSpec {
   int index = 0;                       ///< plane number (1-based, as in planes.json)
@@ -63,4 +63,4 @@ class SectionMonitor {
   geom::Points3 samples_, sample_u_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "pressure/poisson.hpp"
+#include "libsolver/pressure/poisson.hpp"
 
 #include <HYPRE_struct_ls.h>
 #include <mpi.h>
@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 void finalize_mpi() {
@@ -211,4 +211,4 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
   return stats;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -6,10 +6,10 @@
 // hypre and MPI types stay inside poisson.cpp.
 #include <memory>
 
-#include "grid/boundary.hpp"
-#include "grid/grid.hpp"
+#include "libsolver/grid/boundary.hpp"
+#include "libsolver/grid/grid.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct PoissonStats {
   int iterations = 0;
@@ -37,4 +37,4 @@ class PoissonSolver {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

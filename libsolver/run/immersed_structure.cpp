@@ -1,12 +1,12 @@
-#include "run/immersed_structure.hpp"
+#include "libsolver/run/immersed_structure.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "structure/structure_checkpoint.hpp"
-#include "structure/structure_output.hpp"
+#include "libsolver/structure/structure_checkpoint.hpp"
+#include "libsolver/structure/structure_output.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolver& fluid)
     : settings_(settings), fluid_(fluid), mesh_(read_structure_vtu(settings.mesh)) {
@@ -111,4 +111,4 @@ void ImmersedStructure::read_checkpoint(const std::string& path) {
   measure_health();
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "case/case.hpp"
-#include "coupling/ibfe_coupling.hpp"
-#include "monitor/cavity_monitor.hpp"
-#include "monitor/section_monitor.hpp"
-#include "structure/boundary_faces.hpp"
-#include "structure/diagnostics.hpp"
-#include "structure/structure_mesh.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/monitor/cavity_monitor.hpp"
+#include "libsolver/monitor/section_monitor.hpp"
+#include "libsolver/structure/boundary_faces.hpp"
+#include "libsolver/structure/diagnostics.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 class ImmersedStructure {
  public:
@@ -81,4 +81,4 @@ class ImmersedStructure {
   std::vector<SectionMeasure> section_values_;
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "run/simulation.hpp"
+#include "libsolver/run/simulation.hpp"
 
 #include <omp.h>
 #include <sys/resource.h>
@@ -12,13 +12,13 @@
 #include <sstream>
 #include <vector>
 
-#include "io/checkpoint.hpp"
-#include "io/midplane_frame.hpp"
-#include "io/vtk_output.hpp"
-#include "levelset/shapes.hpp"
-#include "run/immersed_structure.hpp"
+#include "libsolver/io/checkpoint.hpp"
+#include "libsolver/io/midplane_frame.hpp"
+#include "libsolver/io/vtk_output.hpp"
+#include "libsolver/levelset/shapes.hpp"
+#include "libsolver/run/immersed_structure.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace fs = std::filesystem;
 
@@ -322,4 +322,4 @@ RunSummary run_case(const Case& c, const RunOptions& options) {
   return summary;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -4,10 +4,10 @@
 #include <csignal>
 #include <string>
 
-#include "case/case.hpp"
-#include "coupling/ibfe_coupling.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct RunOptions {
   std::string output_directory;        ///< created if missing
@@ -51,4 +51,4 @@ RunSummary run_case(const Case& c, const RunOptions& options);
 /// The structure checkpoint that belongs to a fluid checkpoint: "<stem>_structure<ext>" beside it.
 std::string structure_checkpoint_path(const std::string& fluid_checkpoint);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,11 +1,11 @@
-#include "structure/boundary_faces.hpp"
+#include "libsolver/structure/boundary_faces.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
-namespace gisim {
+namespace gisim::solver {
 
 std::vector<StructureFace> boundary_faces(const geom::Points3& nodes, const geom::Tets& tets) {
   struct Entry {
@@ -45,4 +45,4 @@ std::vector<StructureFace> boundary_faces(const geom::Points3& nodes, const geom
   return out;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -6,7 +6,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct StructureFace {
   std::array<int, 3> nodes;  ///< node ids, counter-clockwise seen from outside the solid
@@ -18,4 +18,4 @@ struct StructureFace {
 /// naming the three nodes.
 std::vector<StructureFace> boundary_faces(const geom::Points3& nodes, const geom::Tets& tets);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,9 +1,9 @@
-#include "structure/diagnostics.hpp"
+#include "libsolver/structure/diagnostics.hpp"
 
 #include <Eigen/Geometry>
 #include <limits>
 
-namespace gisim {
+namespace gisim::solver {
 
 double enclosed_volume(const geom::Points3& x, const std::vector<std::array<int, 3>>& triangles) {
   double sum = 0;
@@ -21,4 +21,4 @@ ElementHealth element_health(const Eigen::VectorXd& J) {
   return h;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

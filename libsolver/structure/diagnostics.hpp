@@ -7,7 +7,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Volume [m^3] enclosed by a closed triangle set at positions x (N x 3 [m]):
 /// (1/6) sum_t a . (b x c). Positive when the triangles' right-hand normals point out of the
@@ -24,4 +24,4 @@ struct ElementHealth {
 /// Smallest det F and number of inverted elements from per-element det F values (M entries).
 ElementHealth element_health(const Eigen::VectorXd& J);
 
-}  // namespace gisim
+}  // namespace gisim::solver

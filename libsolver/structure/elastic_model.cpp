@@ -1,4 +1,4 @@
-#include "structure/elastic_model.hpp"
+#include "libsolver/structure/elastic_model.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gisim {
+namespace gisim::solver {
 
 std::vector<ElementMaterial> element_materials(const StructureMesh& s, const MaterialTable& table) {
   std::vector<ElementMaterial> out(static_cast<std::size_t>(s.mesh.tets.rows()));
@@ -142,4 +142,4 @@ void ElasticModel::append_stiffness(const geom::Points3& x, std::vector<Eigen::T
   }
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "libgeom/mesh/tet_mesh.hpp"
-#include "structure/material.hpp"
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/material.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Per-element materials of `s`: the layer's entry of `table`; cells with fiber_kind 0 get
 /// fiber_modulus 0 (matrix only).
@@ -68,4 +68,4 @@ class ElasticModel {
   std::vector<double> element_force_;               ///< M x 12 scratch
 };
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "structure/material.hpp"
+#include "libsolver/structure/material.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "libgeom/io/json_fields.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 const LayerMaterial& MaterialTable::of(const std::string& layer) const {
   for (const auto& [name, m] : layers)
@@ -127,4 +127,4 @@ double structure_wave_speed(const LayerMaterial& m, double density, double lambd
   return std::sqrt((m.bulk_modulus + 2 * m.matrix_modulus + m.fiber_modulus / (lambda_min * lambda_min)) / density);
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

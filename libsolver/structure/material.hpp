@@ -35,7 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace gisim {
+namespace gisim::solver {
 
 struct LayerMaterial {
   double matrix_modulus = 400;       ///< C [Pa] (paper: 0.4 kPa for CM and LM)
@@ -90,4 +90,4 @@ Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d&
 /// rho [kg/m^3], lambda_min the smallest fiber rest length in use.
 double structure_wave_speed(const LayerMaterial& m, double density, double lambda_min);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "structure/static_solve.hpp"
+#include "libsolver/structure/static_solve.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseLU>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -195,4 +195,4 @@ StaticReport solve_static(ElasticModel& model, const std::vector<char>& fixed, c
   return report;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "libgeom/mesh/tet_mesh.hpp"
-#include "structure/elastic_model.hpp"
+#include "libsolver/structure/elastic_model.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct PressureLoad {
   double pressure = 0;                          ///< p [Pa]; positive pushes into the solid
@@ -64,4 +64,4 @@ struct StaticReport {
 StaticReport solve_static(ElasticModel& model, const std::vector<char>& fixed, const PressureLoad* load,
                           geom::Points3& x, const StaticOptions& options = {});
 
-}  // namespace gisim
+}  // namespace gisim::solver

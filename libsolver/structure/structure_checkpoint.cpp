@@ -1,4 +1,4 @@
-#include "structure/structure_checkpoint.hpp"
+#include "libsolver/structure/structure_checkpoint.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -73,4 +73,4 @@ void read_structure_checkpoint(const std::string& path, Eigen::Index node_count,
   if (!x.allFinite() || !u.allFinite()) throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

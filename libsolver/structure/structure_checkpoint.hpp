@@ -7,7 +7,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Writes positions x [m] and velocities u [m/s] (both N x 3) to `path`, plus the run's
 /// accumulated diagnostics (e.g. the cumulative outflow [m^3]) that a restart must continue.
@@ -21,4 +21,4 @@ void write_structure_checkpoint(const std::string& path, const geom::Points3& x,
 void read_structure_checkpoint(const std::string& path, Eigen::Index node_count, geom::Points3& x, geom::Points3& u,
                                std::vector<double>* accumulators = nullptr);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -6,7 +6,7 @@
 
 #include "libgeom/io/vtu_io.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -63,4 +63,4 @@ StructureMesh read_structure_vtu(const std::string& path) {
   return s;
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -7,7 +7,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 /// Below this many elements (or points) the structure loops run on one thread: on a shared
 /// machine a parallel region costs more than the work of a small mesh.
@@ -33,4 +33,4 @@ StructureMesh read_structure_vtu(const std::string& path);
 /// Throws std::runtime_error "SOURCE: field 'NAME' cell I ..." naming the first bad cell.
 void validate_structure(const StructureMesh& s, const std::string& source);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -1,4 +1,4 @@
-#include "structure/structure_output.hpp"
+#include "libsolver/structure/structure_output.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -15,7 +15,7 @@
 
 #include "libgeom/io/vtk_xml_file.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 namespace {
 
@@ -84,4 +84,4 @@ void write_structure_vtu(const std::string& path, const StructureFrame& f) {
   geom::write_vtk_xml_atomically(writer, path);
 }
 
-}  // namespace gisim
+}  // namespace gisim::solver

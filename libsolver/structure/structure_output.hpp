@@ -7,7 +7,7 @@
 
 #include "libgeom/mesh/tet_mesh.hpp"
 
-namespace gisim {
+namespace gisim::solver {
 
 struct StructureFrame {
   double time = 0;                          ///< [s], written as the TimeValue field
@@ -26,4 +26,4 @@ struct StructureFrame {
 /// std::invalid_argument on missing or mis-sized arrays, std::runtime_error on I/O failure.
 void write_structure_vtu(const std::string& path, const StructureFrame& frame);
 
-}  // namespace gisim
+}  // namespace gisim::solver

@@ -9,15 +9,8 @@ target_compile_definitions(fiber_test_meshes PUBLIC
   GISIM_DATA_DIR="${GISIM_DATA_DIR}"
   GISIM_TOOLS_DIR="${GISIM_TOOLS_DIR}")
 
-set(fiber_tests test_known_fields.cpp test_cli.cpp)
-# The acceptance checks on the default stomach need the lead's stomach-geom tool.
-if(EXISTS ${PROJECT_SOURCE_DIR}/tools/stomach_geom.cpp)
-  list(APPEND fiber_tests test_default_stomach.cpp)
-endif()
-add_executable(test_fiber ${fiber_tests})
+# The acceptance checks on the default stomach run the stomach-geom tool.
+add_executable(test_fiber test_known_fields.cpp test_cli.cpp test_default_stomach.cpp)
 target_link_libraries(test_fiber PRIVATE gisim_fiber fiber_test_meshes GTest::gtest_main)
-add_dependencies(test_fiber fiber-assign)
-if(TARGET stomach-geom)
-  add_dependencies(test_fiber stomach-geom)
-endif()
+add_dependencies(test_fiber fiber-assign stomach-geom)
 gtest_discover_tests(test_fiber TEST_PREFIX "fiber." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,4 +1,4 @@
-// Acceptance checks of issue 3 on the default stomach: the real chain stomach-geom ->
+// Acceptance checks on the default stomach: the real chain stomach-geom ->
 // fiber-assign on a coarse mesh of data/stomach.json, then the figures of the quality report.
 
 #include <gtest/gtest.h>

@@ -2,10 +2,10 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 # Unit tests of libgeom: one binary (linking Gmsh/VTK/CGAL once keeps the build short).
 file(GLOB GEOM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(geom_tests ${GEOM_TEST_SOURCES})
-target_link_libraries(geom_tests PRIVATE gisim_geom GTest::gtest_main)
-target_compile_definitions(geom_tests PRIVATE GISIM_DATA_DIR="${GISIM_DATA_DIR}")
-gtest_discover_tests(geom_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+add_executable(test_geom ${GEOM_TEST_SOURCES})
+target_link_libraries(test_geom PRIVATE gisim_geom GTest::gtest_main)
+target_compile_definitions(test_geom PRIVATE GISIM_DATA_DIR="${GISIM_DATA_DIR}")
+gtest_discover_tests(test_geom DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The stomach-geom tool end to end. The fixture builds the three coarse models once per ctest
 # run; the tests only read what it wrote.
@@ -17,10 +17,10 @@ add_test(NAME geom_cli_outputs
     '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/esophagus' --model esophagus --set mesh.esophagus_size=0.0015")
 set_tests_properties(geom_cli_outputs PROPERTIES FIXTURES_SETUP geom_cli_outputs TIMEOUT 300)
 
-add_executable(geom_cli_tests cli_stomach_geom.cpp)
-target_link_libraries(geom_cli_tests PRIVATE gisim_geom GTest::gtest_main ${GMSH_LIBRARY})
-target_compile_definitions(geom_cli_tests PRIVATE
+add_executable(test_geom_cli cli_stomach_geom.cpp)
+target_link_libraries(test_geom_cli PRIVATE gisim_geom GTest::gtest_main ${GMSH_LIBRARY})
+target_compile_definitions(test_geom_cli PRIVATE
   GISIM_TOOLS_DIR="${GISIM_TOOLS_DIR}" GISIM_DATA_DIR="${GISIM_DATA_DIR}" GISIM_GEOM_CLI_OUTPUT="${GEOM_CLI_OUTPUT}")
-add_dependencies(geom_cli_tests stomach-geom)
-gtest_discover_tests(geom_cli_tests DISCOVERY_TIMEOUT 60
+add_dependencies(test_geom_cli stomach-geom)
+gtest_discover_tests(test_geom_cli DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED geom_cli_outputs)

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <functional>
 
-#include "fluid/flow_solver.hpp"
+#include "libsolver/fluid/flow_solver.hpp"
 
-namespace gisim::test {
+namespace gisim::solver::test {
 
 /// Parameters of an all-periodic box [0, L]^3 with n cells per direction (nz may differ)
 /// and a single fluid (both phases identical) unless changed by the caller.
@@ -49,4 +49,4 @@ inline void run_until(FlowSolver& s, double t_end) {
   while (s.state().time < t_end * (1 - 1e-12)) s.step(s.compute_dt(t_end).first);
 }
 
-}  // namespace gisim::test
+}  // namespace gisim::solver::test

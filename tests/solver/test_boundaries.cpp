@@ -7,10 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "run/simulation.hpp"
+#include "libsolver/run/simulation.hpp"
 #include "support.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 TEST(Boundaries, UniformStreamCarriesHeavySphereUndisturbed) {
   const double U = 0.1, L = 0.02;

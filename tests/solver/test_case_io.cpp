@@ -13,11 +13,12 @@
 #include <limits>
 #include <sstream>
 
-#include "case/case.hpp"
-#include "io/checkpoint.hpp"
-#include "run/simulation.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/io/checkpoint.hpp"
+#include "libsolver/run/simulation.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 using nlohmann::json;
 namespace fs = std::filesystem;
 

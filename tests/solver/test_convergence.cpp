@@ -8,6 +8,7 @@
 #include "support.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

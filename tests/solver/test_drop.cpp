@@ -6,10 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "case/case.hpp"
-#include "run/simulation.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/run/simulation.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 TEST(HeavyDrop, ConservesPhaseMassAndStaysDivergenceFree) {
   Case c = load_case(std::string(GISIM_DATA_DIR) + "/cases/bolus_drop.json");

@@ -5,11 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "levelset/levelset.hpp"
-#include "levelset/shapes.hpp"
+#include "libsolver/levelset/levelset.hpp"
+#include "libsolver/levelset/shapes.hpp"
 #include "support.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

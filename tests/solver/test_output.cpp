@@ -14,10 +14,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "case/case.hpp"
-#include "run/simulation.hpp"
+#include "libsolver/case/case.hpp"
+#include "libsolver/run/simulation.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 namespace fs = std::filesystem;
 
 TEST(Output, FieldsSurfaceAndSliceReadBackInVtk) {

@@ -15,10 +15,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "activation/activation_schedule.hpp"
-#include "analysis/peristalsis_report.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
+#include "libsolver/analysis/peristalsis_report.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 namespace fs = std::filesystem;
 
 namespace {

@@ -8,10 +8,11 @@
 #include <cstdio>
 #include <vector>
 
-#include "run/simulation.hpp"
+#include "libsolver/run/simulation.hpp"
 #include "support.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

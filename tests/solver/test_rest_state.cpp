@@ -5,10 +5,11 @@
 
 #include <cstdio>
 
-#include "run/simulation.hpp"
+#include "libsolver/run/simulation.hpp"
 #include "support.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 TEST(RestState, TwoLayersRatio1000StayAtRest) {
   FlowParameters p;
@@ -36,6 +37,6 @@ TEST(RestState, TwoLayersRatio1000StayAtRest) {
   std::printf("rest state, density ratio 1000, 100 steps (dt %.2e s): max spurious |u| = %.3e m/s\n",
               solver.compute_dt(1e9).first, worst);
   // Bound: the pressure solve's relative tolerance (1e-10) times the hydrostatic
-  // velocity scale g dt ~ 1e-2 m/s, i.e. ~1e-12 m/s; far below the 1e-6.
+  // velocity scale g dt ~ 1e-2 m/s, i.e. ~1e-12 m/s; far below the 1e-6 required.
   EXPECT_LT(worst, 1e-11);
 }

@@ -12,14 +12,15 @@
 #include <exception>
 #include <string>
 
-#include "activation/activation_schedule.hpp"
-#include "coupling/ibfe_coupling.hpp"
-#include "coupling/interaction_points.hpp"
-#include "coupling/l2_projection.hpp"
-#include "coupling/mac_interaction.hpp"
-#include "structure/elastic_model.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/coupling/interaction_points.hpp"
+#include "libsolver/coupling/l2_projection.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
+#include "libsolver/structure/elastic_model.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

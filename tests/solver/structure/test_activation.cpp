@@ -5,9 +5,10 @@
 
 #include <cmath>
 
-#include "activation/activation_schedule.hpp"
+#include "libsolver/activation/activation_schedule.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

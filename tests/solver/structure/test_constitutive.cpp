@@ -1,4 +1,4 @@
-// Constitutive law and discrete forces (issue 5, verification 1): nodal forces are minus the
+// Constitutive law and discrete forces: nodal forces are minus the
 // gradient of the discrete energy (central differences), the tangent is the derivative of the
 // forces, the reference state with lambda = 1 is force free, energy is invariant and forces
 // are covariant under a rigid rotation; the fiber .vtu and material files are validated.
@@ -10,10 +10,11 @@
 #include <random>
 
 #include "libgeom/io/vtu_io.hpp"
-#include "structure/elastic_model.hpp"
+#include "libsolver/structure/elastic_model.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Eulerian-Lagrangian coupling operators (issue 5, verification 2): kernel moment conditions,
+// Eulerian-Lagrangian coupling operators: kernel moment conditions,
 // spreading and interpolation adjoint to round-off, uniform and linear velocities interpolated
 // exactly, total force conserved by spreading, interaction-point rules exact for linear
 // functions and dense enough, L2 projection exact for linear fields.
@@ -8,14 +8,15 @@
 
 #include <random>
 
-#include "coupling/delta_kernel.hpp"
-#include "coupling/interaction_points.hpp"
-#include "coupling/l2_projection.hpp"
-#include "coupling/mac_interaction.hpp"
-#include "structure/elastic_model.hpp"
+#include "libsolver/coupling/delta_kernel.hpp"
+#include "libsolver/coupling/interaction_points.hpp"
+#include "libsolver/coupling/l2_projection.hpp"
+#include "libsolver/coupling/mac_interaction.hpp"
+#include "libsolver/structure/elastic_model.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Coupled IBFE step (issue 5, verification 3): a closed neo-Hookean spherical shell filled with
+// Coupled IBFE step: a closed neo-Hookean spherical shell filled with
 // and immersed in fluid, started stretched 15% along x into a volume-preserving ellipsoid,
 // relaxes toward a sphere. The enclosed cavity volume stays within 1% (no leak through the
 // wall) and the total energy, elastic plus fluid kinetic, does not grow (the spread power
@@ -12,14 +12,15 @@
 #include <map>
 
 #include "../support.hpp"
-#include "coupling/ibfe_coupling.hpp"
-#include "io/checkpoint.hpp"
-#include "structure/structure_checkpoint.hpp"
-#include "structure/diagnostics.hpp"
-#include "structure/static_solve.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/io/checkpoint.hpp"
+#include "libsolver/structure/structure_checkpoint.hpp"
+#include "libsolver/structure/diagnostics.hpp"
+#include "libsolver/structure/static_solve.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

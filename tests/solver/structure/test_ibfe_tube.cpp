@@ -1,4 +1,4 @@
-// Coupled IBFE runs of an open-ended thick tube (issue 5, verifications 4 and 5 with fluid; Kou
+// Coupled IBFE runs of an open-ended thick tube (with fluid; Kou
 // et al. 2017 validated their IBFE the same way). The tube r = 4..7 mm is mirror-symmetric
 // about z = 0 (make_tube's upper half plus its mirror image, so a pressure on the open lumen
 // has no net force), neo-Hookean matrix C = 400 Pa with kappa = 10 C (a tenth of the default,
@@ -24,12 +24,13 @@
 #include <chrono>
 #include <cmath>
 
-#include "coupling/ibfe_coupling.hpp"
-#include "structure/static_solve.hpp"
+#include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/structure/static_solve.hpp"
 #include "../support.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

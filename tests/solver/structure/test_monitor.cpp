@@ -8,11 +8,12 @@
 #include <fstream>
 
 #include "../support.hpp"
-#include "monitor/cavity_monitor.hpp"
-#include "monitor/section_monitor.hpp"
+#include "libsolver/monitor/cavity_monitor.hpp"
+#include "libsolver/monitor/section_monitor.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

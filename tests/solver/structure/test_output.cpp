@@ -11,11 +11,12 @@
 #include <filesystem>
 
 #include "libgeom/io/vtu_io.hpp"
-#include "structure/elastic_model.hpp"
-#include "structure/structure_output.hpp"
+#include "libsolver/structure/elastic_model.hpp"
+#include "libsolver/structure/structure_output.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 TEST(StructureOutput, FrameReadsBack) {
   test::Tube t = test::make_tube(0.01, 0.013, 0.02, 1, 8, 2);

@@ -12,12 +12,13 @@
 #include <sstream>
 
 #include "../support.hpp"
-#include "case/case.hpp"
+#include "libsolver/case/case.hpp"
 #include "libgeom/io/vtu_io.hpp"
-#include "run/simulation.hpp"
+#include "libsolver/run/simulation.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 namespace fs = std::filesystem;
 
 namespace {
@@ -118,7 +119,7 @@ TEST(StructureRun, ActivatedTubeRunsWritesEverythingAndRestartsBitForBit) {
   EXPECT_GT(band_change, 0.05);
   EXPECT_LT(away_change, 0.5 * band_change);
   // The fluid the band squeezes out leaves through the ends: volume change + outflow balance
-  // within 2% of the change (issue 6's figure; the lumen radius is 3.3 cells here).
+  // within 2% of the change (the lumen radius is 3.3 cells here).
   const std::size_t volume = column(dh, "cavity_volume_m3"), outflow = column(dh, "outflow_m3");
   const double dV = diag.back()[volume] - diag.front()[volume], out = diag.back()[outflow];
   RecordProperty("cavity_volume_change_m3", test::sci(dV));

@@ -1,4 +1,4 @@
-// Static Newton solve of the discrete structure (issue 5, verifications 4 and 5 without fluid):
+// Static Newton solve of the discrete structure (without fluid):
 // a thick tube under internal pressure against the plane-strain radial solution of the same
 // constitutive law (quadrature of the radial equilibrium ODE; its incompressible limit is the
 // closed-form neo-Hookean tube), and a tube whose circular fibers in one band get
@@ -9,10 +9,11 @@
 #include <functional>
 #include <random>
 
-#include "structure/static_solve.hpp"
+#include "libsolver/structure/static_solve.hpp"
 #include "tube_mesh.hpp"
 
 using namespace gisim;
+using namespace gisim::solver;
 
 namespace {
 

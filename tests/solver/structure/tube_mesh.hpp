@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "structure/structure_mesh.hpp"
+#include "libsolver/structure/structure_mesh.hpp"
 
-namespace gisim::test {
+namespace gisim::solver::test {
 
 struct Tube {
   StructureMesh s;
@@ -87,4 +87,4 @@ inline geom::Points3 centroids(const geom::TetMesh& m) {
   return c;
 }
 
-}  // namespace gisim::test
+}  // namespace gisim::solver::test
