@@ -35,6 +35,7 @@ struct PoissonSolver::Impl {
   std::vector<double> matrix_values, vector_values;
   std::vector<double> plane_sums;
   bool singular = true;
+  bool any_periodic = false;  ///< picks PFMG's smoother (see solve())
 };
 
 PoissonSolver::PoissonSolver(const Grid& grid, const Boundaries& bc) : impl_(new Impl) {
@@ -50,7 +51,10 @@ PoissonSolver::PoissonSolver(const Grid& grid, const Boundaries& bc) : impl_(new
   HYPRE_StructGridCreate(MPI_COMM_SELF, 3, &m.hgrid);
   HYPRE_StructGridSetExtents(m.hgrid, m.lower, m.upper);
   int periodic[3];
-  for (int d = 0; d < 3; ++d) periodic[d] = bc.periodic(d) ? grid.n[d] : 0;
+  for (int d = 0; d < 3; ++d) {
+    periodic[d] = bc.periodic(d) ? grid.n[d] : 0;
+    m.any_periodic = m.any_periodic || bc.periodic(d);
+  }
   HYPRE_StructGridSetPeriodic(m.hgrid, periodic);
   HYPRE_StructGridAssemble(m.hgrid);
   HYPRE_StructStencilCreate(3, 7, &m.stencil);
@@ -178,7 +182,12 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
   // sweeps each way and no skipped relaxation: on the 64^3 density-ratio-1000
   // benchmark this took 10 PCG iterations per step instead of 24 with one sweep and
   // PFMG's default skipping, and 10% less CPU time per step overall.
-  HYPRE_StructPFMGSetRelaxType(pfmg, 2);
+  // With a periodic direction PFMG's coarse levels shrink that direction to one or two
+  // cells, where a cell is its own red-black neighbour: the smoother is then no longer
+  // symmetric and PCG breaks down (a 32x4x32 box periodic in y stopped at relative
+  // residual 0.8, or ran 200 iterations without converging). Weighted Jacobi stays
+  // symmetric on every level: 9-13 iterations on the same boxes at ratios 1 and 1000.
+  HYPRE_StructPFMGSetRelaxType(pfmg, m.any_periodic ? 1 : 2);
   HYPRE_StructPFMGSetNumPreRelax(pfmg, 2);
   HYPRE_StructPFMGSetNumPostRelax(pfmg, 2);
   HYPRE_StructPFMGSetSkipRelax(pfmg, 0);
