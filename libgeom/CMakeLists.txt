@@ -4,7 +4,7 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(assimp REQUIRED)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML)
 
 # gisim_core: what all three libraries share (the strict JSON reader, the atomic write path,
 # progress on stderr). It depends on Eigen and nlohmann-json only.

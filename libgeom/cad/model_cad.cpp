@@ -205,6 +205,8 @@ std::string to_string(ModelKind kind) {
   return "?";
 }
 
+std::string gmsh_model_name(ModelKind kind) { return "gisim_" + to_string(kind); }
+
 EsophagusFrame esophagus_frame(const StomachLayout& layout, const EsophagusParams& params) {
   EsophagusFrame f;
   f.origin = layout.dome_point(params.junction_angle);
@@ -218,7 +220,7 @@ EsophagusFrame esophagus_frame(const StomachLayout& layout, const EsophagusParam
 
 CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, ModelKind kind) {
   CadModel cad;
-  gmsh::model::add("gisim_" + to_string(kind));
+  gmsh::model::add(gmsh_model_name(kind));
   const bool with_stomach = kind != ModelKind::esophagus;
   const bool with_esophagus = kind != ModelKind::stomach;
 

@@ -13,6 +13,8 @@ namespace gisim::geom {
 enum class ModelKind { stomach, esophagus, combined };
 ModelKind model_kind_from_string(const std::string& name);  // "stomach" | "esophagus" | "combined"
 std::string to_string(ModelKind kind);
+/// The name of the Gmsh model build_cad adds ("gisim_stomach", ...).
+std::string gmsh_model_name(ModelKind kind);
 
 /// The esophagus tube's frame: it starts on the cavity wall at the cardia and runs upward.
 struct EsophagusFrame {

@@ -1,9 +1,8 @@
 #include "libgeom/io/model_files.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+
+#include "libgeom/core/atomic_file.hpp"
 
 namespace gisim::geom {
 
@@ -158,29 +157,17 @@ nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const T
 }
 
 void write_midplane_csv(const std::string& path, const TetMesh& mesh) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+  core::write_atomically(path, [&](std::ostream& out) {
     out.precision(9);
     out << "surface,x0,z0,x1,z1\n";
     for (const auto& surface : mesh.surface_names)
       for (const auto& seg : cut_surface(mesh, surface, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY()))
         out << surface << "," << seg[0].x() << "," << seg[0].z() << "," << seg[1].x() << "," << seg[1].z() << "\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  core::write_atomically(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace gisim::geom

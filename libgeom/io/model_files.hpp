@@ -37,10 +37,10 @@ Table1Figures paper_table1();
 
 /// The mesh's named surfaces cut by the symmetry plane y = 0, as CSV rows
 /// "surface,x0,z0,x1,z1" [m]: a section view that gnuplot (pipelines/geom.mk) draws without
-/// ParaView. Written through a temporary file and a rename.
+/// ParaView. Written atomically (core::write_atomically).
 void write_midplane_csv(const std::string& path, const TetMesh& mesh);
 
-/// Writes `j` (pretty-printed) to `path` through a temporary file and a rename.
+/// Writes `j` (pretty-printed) to `path` atomically (core::write_atomically).
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
 }  // namespace gisim::geom

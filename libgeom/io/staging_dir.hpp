@@ -1,7 +1,8 @@
 #pragma once
 // All-or-nothing output: files are written into a hidden staging folder inside the output
 // folder and moved into place only when the whole job succeeded, so a failed run leaves
-// nothing half-written behind.
+// nothing half-written behind. A staging folder ".staging-PID" whose process has died (killed
+// hard, power lost) is removed by the next StagingDir in the same output folder.
 
 #include <filesystem>
 #include <string>
@@ -11,7 +12,8 @@ namespace gisim::geom {
 
 class StagingDir {
  public:
-  /// Creates `out_dir` if needed and a fresh staging folder inside it.
+  /// Creates `out_dir` if needed and a fresh staging folder inside it; removes the staging
+  /// folders of processes that no longer exist.
   explicit StagingDir(const std::filesystem::path& out_dir);
   /// Removes the staging folder and everything in it unless commit() succeeded.
   ~StagingDir();
@@ -28,5 +30,11 @@ class StagingDir {
   std::filesystem::path staging_;
   std::vector<std::string> names_;
 };
+
+/// Makes SIGINT and SIGTERM remove the staging folder of every live StagingDir and then end the
+/// process by that signal as usual. Call at the start of main, before any other thread starts:
+/// the two signals are blocked in every thread created afterwards and taken by one watcher
+/// thread, so the removal runs as ordinary code rather than inside a signal handler.
+void remove_staging_folders_on_signal();
 
 }  // namespace gisim::geom

@@ -5,6 +5,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "libgeom/core/atomic_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -130,22 +132,12 @@ void write_surface(const std::string& path, const TriSurface& surface, const std
     for (int c = 0; c < 3; ++c) mesh.mFaces[f].mIndices[c] = static_cast<unsigned>(surface.faces(f, c));
   }
 
-  const std::string tmp = path + ".tmp";
-  std::string error;
-  try {
+  core::write_file_atomically(path, [&](const std::string& temporary) {
     Assimp::Exporter exporter;
-    if (exporter.Export(&scene, exporter_id, tmp) != aiReturn_SUCCESS)
-      error = std::string("assimp exporter '") + exporter_id + "' failed: " + exporter.GetErrorString();
-    else
-      std::filesystem::rename(tmp, path);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  if (!error.empty()) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(path + ": cannot write surface: " + error);
-  }
+    if (exporter.Export(&scene, exporter_id, temporary) != aiReturn_SUCCESS)
+      throw std::runtime_error(path + ": cannot write surface: assimp exporter '" + exporter_id +
+                               "' failed: " + exporter.GetErrorString());
+  });
 }
 
 TriSurface read_surface(const std::string& path) {

@@ -2,7 +2,10 @@
 
 #include <gmsh.h>
 
+#include <filesystem>
 #include <sstream>
+
+#include "libgeom/core/atomic_file.hpp"
 
 #include "libgeom/cad/gmsh_session.hpp"
 #include "libgeom/mesh/msh_io.hpp"
@@ -83,11 +86,22 @@ TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const S
 }
 
 void write_current_msh(const std::string& path) {
-  gmsh_call(path, [&] {
-    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
-    gmsh::option::setNumber("Mesh.Binary", 0);
-    gmsh::option::setNumber("Mesh.SaveAll", 0);
-    gmsh::write(path);
+  core::write_file_atomically(path, [&](const std::string& temporary) {
+    gmsh_call(path, [&] {
+      gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+      gmsh::option::setNumber("Mesh.Binary", 0);
+      gmsh::option::setNumber("Mesh.SaveAll", 0);
+      // Gmsh picks the format from the extension, which the temporary name lacks.
+      const std::string named = temporary + ".msh";
+      try {
+        gmsh::write(named);
+        std::filesystem::rename(named, temporary);
+      } catch (...) {
+        std::error_code ignored;
+        std::filesystem::remove(named, ignored);
+        throw;
+      }
+    });
   });
 }
 

@@ -17,7 +17,8 @@ namespace gisim::geom {
 TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout,
                       ModelKind kind, int threads);
 
-/// Writes the current Gmsh model's mesh as .msh 4.1 (ASCII, physical groups only).
+/// Writes the current Gmsh model's mesh as .msh 4.1 (ASCII, physical groups only), atomically
+/// (core::write_file_atomically).
 void write_current_msh(const std::string& path);
 
 }  // namespace gisim::geom

@@ -1,0 +1,120 @@
+#include "libgeom/model/stomach_model.hpp"
+
+#include <gmsh.h>
+
+#include <stdexcept>
+
+#include "libgeom/checks/surface_checks.hpp"
+#include "libgeom/io/staging_dir.hpp"
+#include "libgeom/io/surface_io.hpp"
+#include "libgeom/io/vtu_io.hpp"
+#include "libgeom/mesh/mesher.hpp"
+
+namespace gisim::geom {
+
+std::vector<CapPlane> fluid_cap_planes(const GeometryParams& params, const StomachLayout& layout, ModelKind kind) {
+  std::vector<CapPlane> caps;
+  if (kind != ModelKind::esophagus) caps.push_back({layout.planes().back().origin, layout.planes().back().normal});
+  if (kind != ModelKind::stomach) {
+    const EsophagusFrame f = esophagus_frame(layout, params.esophagus);
+    caps.push_back({f.origin + params.esophagus.length * f.direction, f.direction});
+    if (kind == ModelKind::esophagus) caps.push_back({f.origin, -f.direction});
+  }
+  return caps;
+}
+
+StomachModel build_model(const GmshSession&, const GeometryParams& params, const ModelOptions& options,
+                         core::Progress& progress) {
+  StomachModel model(params, options.kind);
+  const ModelKind kind = options.kind;
+  const StomachLayout& layout = model.layout;
+  model.design = design_table1(layout, params.stomach, params.esophagus.junction_angle);
+
+  progress.begin("solid model (OpenCASCADE loft, dome, conforming layers)");
+  model.cad = build_cad(params, layout, kind);
+
+  progress.begin("tetrahedral mesh");
+  model.mesh = generate_mesh(model.cad, params, layout, kind, options.threads);
+
+  // Every layer's boundary and the fluid space's boundary must be closed, free of
+  // self-intersections and outward oriented.
+  progress.begin("surface checks (CGAL)");
+  const TetMesh& mesh = model.mesh;
+  for (int r = 0; r < static_cast<int>(mesh.region_names.size()); ++r)
+    model.surfaces.emplace_back(mesh.region_names[r], region_boundary(mesh, r));
+  std::vector<std::string> walls{kind == ModelKind::esophagus ? "esophagus_lumen" : "cavity"};
+  if (kind == ModelKind::combined) walls.push_back("esophagus_lumen");
+  model.surfaces.emplace_back(kind == ModelKind::esophagus ? "lumen" : "cavity",
+                              fluid_boundary(mesh, walls, {"cavity_end"}, fluid_cap_planes(params, layout, kind)));
+  const double n_surfaces = static_cast<double>(model.surfaces.size());
+  for (const auto& [name, surface] : model.surfaces) {
+    progress.update(static_cast<double>(model.checks.size()), n_surfaces, "checking " + name);
+    require_closed_outward(surface, name + " surface of the " + to_string(kind) + " mesh");
+    model.checks.push_back({name, check_surface(surface)});
+  }
+  progress.update(n_surfaces, n_surfaces, "surfaces checked", true);
+
+  progress.begin("measurements and element quality");
+  model.measured = kind == ModelKind::stomach;
+  if (model.measured) model.measurements = measure_stomach_mesh(mesh, layout, params.esophagus.junction_angle, 3, 10);
+  model.quality = mesh_quality(mesh);
+  progress.end();
+  return model;
+}
+
+namespace {
+std::string surface_extension(const std::string& format) { return format == "stl-ascii" ? "stl" : format; }
+}  // namespace
+
+std::vector<std::string> model_output_names(const StomachModel& model, const OutputOptions& options) {
+  std::vector<std::string> names{options.name + ".msh", options.name + ".vtu"};
+  for (const auto& s : model.surfaces)
+    names.push_back(options.name + "_" + s.first + "." + surface_extension(options.surface_format));
+  names.insert(names.end(), {"planes.json", options.name + "_midplane.csv", "report.json"});
+  return names;
+}
+
+void write_model_outputs(const GmshSession&, const StomachModel& model, const std::string& out_dir,
+                         const OutputOptions& options, core::Progress& progress) {
+  std::string current;
+  gmsh::model::getCurrent(current);
+  if (current != gmsh_model_name(model.kind))
+    throw std::logic_error("write_model_outputs: the current Gmsh model is '" + current + "', not the built " +
+                           to_string(model.kind) + " model");
+  const TetMesh& mesh = model.mesh;
+  const std::string& name = options.name;
+  const std::string ext = surface_extension(options.surface_format);
+  const double n_files = static_cast<double>(model_output_names(model, options).size());
+  double written = 0;
+  auto next = [&](const std::string& file) { progress.update(written++, n_files, "writing " + file); };
+
+  progress.begin("writing outputs");
+  StagingDir staging(out_dir);
+  next(name + ".msh");
+  write_current_msh(staging.path(name + ".msh"));
+  next(name + ".vtu");
+  CellFields fields;
+  Eigen::MatrixXd gamma(mesh.tets.rows(), 1);
+  for (long e = 0; e < mesh.tets.rows(); ++e) gamma(e, 0) = tet_gamma(mesh, e);
+  fields.reals.emplace_back("quality_gamma", gamma);
+  write_vtu(staging.path(name + ".vtu"), mesh, fields);
+  for (const auto& [n, s] : model.surfaces) {
+    next(name + "_" + n + "." + ext);
+    write_surface(staging.path(name + "_" + n + "." + ext), s, options.surface_format);
+  }
+  next("planes.json");
+  write_json_file(staging.path("planes.json"), planes_json(model.layout, model.params, model.kind));
+  next(name + "_midplane.csv");
+  write_midplane_csv(staging.path(name + "_midplane.csv"), mesh);
+
+  progress.begin("report");
+  auto timings = progress.timings();
+  timings.emplace_back("total", progress.elapsed());
+  write_json_file(staging.path("report.json"),
+                  report_json(model.params, model.kind, model.design, model.measured ? &model.measurements : nullptr,
+                              model.cad, mesh, model.quality, model.checks, timings));
+  staging.commit();
+  progress.end();
+}
+
+}  // namespace gisim::geom
