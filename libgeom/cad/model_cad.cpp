@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "libgeom/cad/cad_stages.hpp"
 #include "libgeom/cad/gmsh_session.hpp"
 
 namespace gisim::geom {
@@ -124,9 +125,7 @@ std::vector<SectionPlane> loft_sections(const StomachLayout& layout) {
   return sections;
 }
 
-/// The wall a shell adds over the cavity at a section: none, the CM, or CM + LM.
-enum class Shell { cavity, cm_outer, lm_outer };
-
+/// The wall a shell adds over the cavity at a section: none, the CM, or CM + LM [m].
 double shell_thickness(const SectionPlane& section, Shell shell) {
   switch (shell) {
     case Shell::cavity: return 0.0;
@@ -136,44 +135,9 @@ double shell_thickness(const SectionPlane& section, Shell shell) {
   return 0.0;
 }
 
-/// The cavity or one of the shells around it, as one solid (loft plus fundus dome).
-int stomach_solid(const StomachLayout& layout, Shell shell) {
-  const auto sections = loft_sections(layout);
-  std::vector<int> wires;
-  std::vector<SectionOffset> offsets;
-  for (const auto& section : sections) {
-    offsets.push_back(offset_for_thickness(layout, section, shell_thickness(section, shell)));
-    wires.push_back(section_wire(section, offsets.back()));
-  }
-  gmsh::vectorpair loft;
-  gmsh::model::occ::addThruSections(wires, loft, -1, true, false);
-  int loft_volume = -1;
-  for (const auto& [d, t] : loft)
-    if (d == 3) loft_volume = t;
-  if (loft_volume < 0) throw std::runtime_error("loft through the sections produced no solid");
-  const SectionPlane& p1 = layout.plane(1);
-  const int cap = dome(p1, p1.semi_major + offsets[0].minor, layout.cap_depth() + shell_thickness(p1, shell));
-  gmsh::vectorpair fused;
-  std::vector<gmsh::vectorpair> map;
-  gmsh::model::occ::fuse({{3, loft_volume}}, {{3, cap}}, fused, map);
-  if (fused.size() != 1 || fused[0].first != 3) throw std::runtime_error("fusing the fundus dome with the loft did not give one solid");
-  return fused[0].second;
-}
-
 int cylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& axis, double radius) {
   return gmsh::model::occ::addCylinder(base.x(), base.y(), base.z(), axis.x(), axis.y(), axis.z(), radius);
 }
-
-double mass(int dim, int tag) {
-  double m = 0;
-  gmsh::model::occ::getMass(dim, tag, m);
-  return m;
-}
-
-struct Piece {
-  enum Kind { kept, fluid, discarded } kind = discarded;
-  int region = -1;  // index into the region list when kept
-};
 
 /// True when a face is planar-ish in the given plane: its centre of mass lies on the plane and
 /// its normal at its parametric centre is parallel to the plane's normal.
@@ -218,56 +182,72 @@ EsophagusFrame esophagus_frame(const StomachLayout& layout, const EsophagusParam
   return f;
 }
 
-CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, ModelKind kind) {
-  CadModel cad;
-  gmsh::model::add(gmsh_model_name(kind));
-  const bool with_stomach = kind != ModelKind::esophagus;
-  const bool with_esophagus = kind != ModelKind::stomach;
-
-  // Input solids and, for each, what a fragment inside it becomes. Order matters: the first
-  // matching rule below wins, so fluid is tested first and the stomach wall wins over the tube.
-  std::vector<int> solids;
-  int cavity = -1, cm_outer = -1, lm_outer = -1, lumen = -1, les_band = -1;
-  std::vector<int> tube;  // cylinders of increasing radius, one per esophagus layer
-  gmsh_call("stomach solids", [&] {
-    if (!with_stomach) return;
-    cavity = stomach_solid(layout, Shell::cavity);
-    cm_outer = stomach_solid(layout, Shell::cm_outer);
-    lm_outer = stomach_solid(layout, Shell::lm_outer);
-  });
-  const EsophagusFrame frame = esophagus_frame(layout, params.esophagus);
-  const auto& ep = params.esophagus;
-  gmsh_call("esophagus solids", [&] {
-    if (!with_esophagus) return;
-    // In the combined model the tube starts inside the cavity so that its lumen opens into it.
-    const double wall = params.stomach.cm_thickness + params.stomach.lm_thickness;
-    const double below = with_stomach ? 3.0 * wall + frame.outer_radius : 0.0;
-    const Eigen::Vector3d base = frame.origin - below * frame.direction;
-    const Eigen::Vector3d axis = (below + ep.length) * frame.direction;
-    lumen = cylinder(base, axis, ep.lumen_radius);
-    double r = ep.lumen_radius;
-    for (const auto& layer : ep.layers) {
-      r += layer.thickness;
-      tube.push_back(cylinder(base, axis, r));
-    }
-    les_band = cylinder(frame.origin + ep.les_offset * frame.direction, ep.les_length * frame.direction, 1.5 * r);
-  });
-  if (with_stomach) cad.cavity_volume = mass(3, cavity);
-  if (with_esophagus && !with_stomach) cad.cavity_volume = mass(3, lumen);
-
-  // Region list in anatomical order.
-  std::vector<std::string> region_names;
-  if (with_stomach) region_names = {"CM", "LM"};
-  if (with_esophagus) {
-    for (const auto& l : ep.layers) region_names.push_back(l.name);
-    region_names.push_back("LES");
+int stomach_solid(const StomachLayout& layout, Shell shell) {
+  const auto sections = loft_sections(layout);
+  std::vector<int> wires;
+  std::vector<SectionOffset> offsets;
+  for (const auto& section : sections) {
+    offsets.push_back(offset_for_thickness(layout, section, shell_thickness(section, shell)));
+    wires.push_back(section_wire(section, offsets.back()));
   }
+  gmsh::vectorpair loft;
+  gmsh::model::occ::addThruSections(wires, loft, -1, true, false);
+  int loft_volume = -1;
+  for (const auto& [d, t] : loft)
+    if (d == 3) loft_volume = t;
+  if (loft_volume < 0) throw std::runtime_error("loft through the sections produced no solid");
+  const SectionPlane& p1 = layout.plane(1);
+  const int cap = dome(p1, p1.semi_major + offsets[0].minor, layout.cap_depth() + shell_thickness(p1, shell));
+  gmsh::vectorpair fused;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::fuse({{3, loft_volume}}, {{3, cap}}, fused, map);
+  if (fused.size() != 1 || fused[0].first != 3) throw std::runtime_error("fusing the fundus dome with the loft did not give one solid");
+  return fused[0].second;
+}
+
+StomachSolids stomach_solids(const StomachLayout& layout) {
+  StomachSolids s;
+  s.cavity = stomach_solid(layout, Shell::cavity);
+  s.cm_outer = stomach_solid(layout, Shell::cm_outer);
+  s.lm_outer = stomach_solid(layout, Shell::lm_outer);
+  return s;
+}
+
+EsophagusSolids esophagus_solids(const EsophagusParams& ep, const EsophagusFrame& frame, double stomach_wall,
+                                 bool into_stomach) {
+  EsophagusSolids s;
+  const double below = into_stomach ? 3.0 * stomach_wall + frame.outer_radius : 0.0;
+  const Eigen::Vector3d base = frame.origin - below * frame.direction;
+  const Eigen::Vector3d axis = (below + ep.length) * frame.direction;
+  s.lumen = cylinder(base, axis, ep.lumen_radius);
+  double r = ep.lumen_radius;
+  for (const auto& layer : ep.layers) {
+    r += layer.thickness;
+    s.layers.push_back(cylinder(base, axis, r));
+  }
+  s.les_band = cylinder(frame.origin + ep.les_offset * frame.direction, ep.les_length * frame.direction, 1.5 * r);
+  return s;
+}
+
+std::vector<std::string> model_region_names(const EsophagusParams& params, ModelKind kind) {
+  std::vector<std::string> names;
+  if (kind != ModelKind::esophagus) names = {"CM", "LM"};
+  if (kind != ModelKind::stomach) {
+    for (const auto& l : params.layers) names.push_back(l.name);
+    names.push_back("LES");
+  }
+  return names;
+}
+
+std::map<int, Piece> fragment_and_classify(const StomachSolids& stomach, const EsophagusSolids& esophagus,
+                                           const EsophagusParams& ep, const std::vector<std::string>& region_names) {
   auto region_of = [&](const std::string& n) {
     return static_cast<int>(std::find(region_names.begin(), region_names.end(), n) - region_names.begin());
   };
-
-  for (int t : {cavity, cm_outer, lm_outer, lumen, les_band}) if (t > 0) solids.push_back(t);
-  for (int t : tube) solids.push_back(t);
+  std::vector<int> solids;
+  for (int t : {stomach.cavity, stomach.cm_outer, stomach.lm_outer, esophagus.lumen, esophagus.les_band})
+    if (t > 0) solids.push_back(t);
+  for (int t : esophagus.layers) solids.push_back(t);
   gmsh::vectorpair object{{3, solids.front()}}, tools;
   for (std::size_t i = 1; i < solids.size(); ++i) tools.push_back({3, solids[i]});
   gmsh::vectorpair fragments;
@@ -286,24 +266,31 @@ CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, Mo
   for (const auto& [volume, in] : inside) {
     Piece p;
     auto has = [&](int solid) { return solid > 0 && in.count(solid) > 0; };
-    if (has(cavity) || has(lumen)) {
+    if (has(stomach.cavity) || has(esophagus.lumen)) {
       p.kind = Piece::fluid;
-    } else if (has(lm_outer)) {
+    } else if (has(stomach.lm_outer)) {
       p.kind = Piece::kept;
-      p.region = region_of(has(cm_outer) ? "CM" : "LM");
+      p.region = region_of(has(stomach.cm_outer) ? "CM" : "LM");
     } else {
-      for (std::size_t i = 0; i < tube.size(); ++i)
-        if (has(tube[i])) {
+      for (std::size_t i = 0; i < esophagus.layers.size(); ++i)
+        if (has(esophagus.layers[i])) {
           p.kind = Piece::kept;
-          const bool sphincter = ep.layers[i].name == "esophagus_CM" && has(les_band);
+          const bool sphincter = ep.layers[i].name == "esophagus_CM" && has(esophagus.les_band);
           p.region = region_of(sphincter ? "LES" : ep.layers[i].name);
           break;
         }
     }
     pieces[volume] = p;
   }
+  return pieces;
+}
 
-  // Name every face by what lies on its two sides, before the fluid volumes go.
+std::map<int, std::string> name_faces(const std::map<int, Piece>& pieces, const std::vector<std::string>& region_names,
+                                      const GeometryParams& params, const StomachLayout& layout, ModelKind kind) {
+  const bool with_stomach = kind != ModelKind::esophagus;
+  const bool with_esophagus = kind != ModelKind::stomach;
+  const auto& ep = params.esophagus;
+  const EsophagusFrame frame = esophagus_frame(layout, ep);
   std::map<int, std::string> face_name;
   const Eigen::Vector3d end_origin = layout.planes().back().origin, end_normal = layout.planes().back().normal;
   const Eigen::Vector3d top_origin = frame.origin + ep.length * frame.direction;
@@ -316,7 +303,8 @@ CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, Mo
     std::vector<int> kept_regions;
     bool touches_fluid = false;
     for (int v : up) {
-      const Piece& p = pieces[v];
+      const auto it = pieces.find(v);
+      const Piece p = it == pieces.end() ? Piece{} : it->second;
       if (p.kind == Piece::kept) kept_regions.push_back(p.region);
       if (p.kind == Piece::fluid) touches_fluid = true;
     }
@@ -340,7 +328,10 @@ CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, Mo
     }
     if (!name.empty()) face_name[face] = name;
   }
+  return face_name;
+}
 
+void remove_fluid(const std::map<int, Piece>& pieces, const std::map<int, std::string>& face_names) {
   gmsh_call("removing the fluid volumes", [&] {
     gmsh::vectorpair drop;
     for (const auto& [v, p] : pieces)
@@ -351,7 +342,7 @@ CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, Mo
     gmsh::vectorpair all_faces;
     gmsh::model::getEntities(all_faces, 2);
     for (const auto& [d, f] : all_faces) {
-      if (face_name.count(f)) continue;
+      if (face_names.count(f)) continue;
       std::vector<int> up, down;
       gmsh::model::getAdjacencies(2, f, up, down);
       if (up.empty()) orphans.push_back({2, f});
@@ -359,25 +350,55 @@ CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, Mo
     gmsh::model::occ::remove(orphans, true);
     gmsh::model::occ::synchronize();
   });
+}
 
+CadModel collect_cad_model(const std::map<int, Piece>& pieces, const std::map<int, std::string>& face_names,
+                           const std::vector<std::string>& region_names, double cavity_volume) {
+  CadModel cad;
+  cad.cavity_volume = cavity_volume;
   cad.regions.resize(region_names.size());
   cad.region_volumes.assign(region_names.size(), 0.0);
   for (std::size_t r = 0; r < region_names.size(); ++r) cad.regions[r].name = region_names[r];
   for (const auto& [v, p] : pieces)
     if (p.kind == Piece::kept) {
       cad.regions[p.region].tags.push_back(v);
-      cad.region_volumes[p.region] += mass(3, v);
+      cad.region_volumes[p.region] += occ_mass(3, v);
     }
   std::map<std::string, std::vector<int>> by_name;
-  for (const auto& [f, n] : face_name) by_name[n].push_back(f);
+  for (const auto& [f, n] : face_names) by_name[n].push_back(f);
   for (auto& [n, tags] : by_name) cad.surfaces.push_back({n, tags});
-  // Regions the model does not have (LES when the band misses the tube) are dropped.
   for (std::size_t r = cad.regions.size(); r-- > 0;)
     if (cad.regions[r].tags.empty()) {
       cad.regions.erase(cad.regions.begin() + static_cast<long>(r));
       cad.region_volumes.erase(cad.region_volumes.begin() + static_cast<long>(r));
     }
   return cad;
+}
+
+double occ_mass(int dim, int tag) {
+  double m = 0;
+  gmsh::model::occ::getMass(dim, tag, m);
+  return m;
+}
+
+CadModel build_cad(const GeometryParams& params, const StomachLayout& layout, ModelKind kind) {
+  gmsh::model::add(gmsh_model_name(kind));
+  const bool with_stomach = kind != ModelKind::esophagus;
+  const bool with_esophagus = kind != ModelKind::stomach;
+  StomachSolids stomach;
+  if (with_stomach) stomach = gmsh_call("stomach solids", [&] { return stomach_solids(layout); });
+  EsophagusSolids esophagus;
+  if (with_esophagus)
+    esophagus = gmsh_call("esophagus solids", [&] {
+      return esophagus_solids(params.esophagus, esophagus_frame(layout, params.esophagus),
+                              params.stomach.cm_thickness + params.stomach.lm_thickness, with_stomach);
+    });
+  const double cavity_volume = with_stomach ? occ_mass(3, stomach.cavity) : occ_mass(3, esophagus.lumen);
+  const std::vector<std::string> region_names = model_region_names(params.esophagus, kind);
+  const std::map<int, Piece> pieces = fragment_and_classify(stomach, esophagus, params.esophagus, region_names);
+  const std::map<int, std::string> face_names = name_faces(pieces, region_names, params, layout, kind);
+  remove_fluid(pieces, face_names);
+  return collect_cad_model(pieces, face_names, region_names, cavity_volume);
 }
 
 }  // namespace gisim::geom
