@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "libgeom/checks/surface_checks.hpp"
+#include "libgeom/core/atomic_file.hpp"
 #include "libgeom/io/surface_io.hpp"
 #include "test_shapes.hpp"
 
@@ -145,9 +146,9 @@ TEST(SurfaceIo, FailedRenameRemovesTempAndNamesPath) {
     write_surface(path, icosphere(0, 0.05, Eigen::Vector3d::Zero()), "stl");
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot write surface: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot rename ", 0), 0u) << e.what();
   }
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_FALSE(fs::exists(gisim::core::temporary_path(path)));
   EXPECT_TRUE(fs::is_directory(fs::path(path) / "occupant"));
 }
 
