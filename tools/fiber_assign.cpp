@@ -5,19 +5,18 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "libfiber/assign/fiber_assign.hpp"
 #include "libfiber/io/fiber_output.hpp"
 #include "libfiber/io/fiber_params.hpp"
 #include "libfiber/io/guide_curves_file.hpp"
 #include "libfiber/io/planes_file.hpp"
+#include "libgeom/core/atomic_file.hpp"
+#include "libgeom/core/progress.hpp"
 #include "libgeom/io/staging_dir.hpp"
 #include "libgeom/io/vtu_io.hpp"
 #include "libgeom/mesh/msh_io.hpp"
@@ -50,14 +49,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", opt.quiet, "no progress messages on stderr");
   CLI11_PARSE(app, argc, argv);
+  gisim::geom::remove_staging_folders_on_signal();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
-  const auto start = std::chrono::steady_clock::now();
-  auto progress = [&](const std::string& message) {
-    if (opt.quiet) return;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "fiber-assign: [" << std::fixed << std::setprecision(1) << t << " s] " << message << std::endl;
-  };
+  gisim::core::Progress progress("fiber-assign", 3, opt.quiet);
   if (!opt.quiet)
     std::cerr << "fiber-assign: mesh=" << opt.mesh << " planes=" << opt.planes << " params=" << opt.params
               << " guide-curves=" << (opt.guide_curves.empty() ? "(none)" : opt.guide_curves) << " out=" << opt.out
@@ -66,7 +61,7 @@ int main(int argc, char** argv) {
 
   try {
     // 2. Read and validate every input before anything is written.
-    progress("reading " + opt.mesh);
+    progress.begin("reading " + opt.mesh + ", " + opt.planes + ", " + opt.params);
     const gisim::geom::TetMesh mesh = gisim::geom::read_msh(opt.mesh);
     // Initialising Gmsh sets OpenMP's thread count to Gmsh's General.NumThreads (1): restore it.
     omp_set_num_threads(threads);
@@ -78,8 +73,6 @@ int main(int argc, char** argv) {
       guide_curves = std::make_unique<gisim::fiber::GuideCurvesFile>(
           gisim::fiber::read_guide_curves_file(opt.guide_curves));
 
-    const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
     // 3. Assign fibers and activation planes, and measure them.
     gisim::fiber::FiberInputs inputs;
     inputs.mesh = &mesh;
@@ -89,30 +82,37 @@ int main(int argc, char** argv) {
     inputs.mesh_path = opt.mesh;
     inputs.planes_path = opt.planes;
     inputs.params_path = opt.params;
-    const gisim::fiber::FiberField field = gisim::fiber::assign_fibers(inputs, progress);
-    const double assign_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - read_seconds;
+    progress.begin("fibers and activation planes of " + std::to_string(mesh.tets.rows()) + " elements");
+    const gisim::fiber::FiberField field =
+        gisim::fiber::assign_fibers(inputs, [&](const std::string& step) { progress.message(step); });
 
     // 4. Write everything into a staging folder and move it into place only when all succeeded.
-    progress("writing " + opt.out);
+    progress.begin("writing " + opt.out);
+    const double read_seconds = progress.timings()[0].second, assign_seconds = progress.timings()[1].second;
+    const int files = 2 + (opt.glyphs ? 1 + !field.guide_curves.empty() : 0);
+    int written = 0;
+    auto next = [&](const std::string& file) { progress.update(written++, files, "writing " + file); };
     gisim::geom::StagingDir staging(opt.out);
+    next(opt.name + ".vtu");
     gisim::geom::write_vtu(staging.path(opt.name + ".vtu"), mesh, gisim::fiber::fiber_cell_fields(field));
     nlohmann::json report = gisim::fiber::fiber_report(field, planes, params);
     report["inputs"] = {{"mesh", opt.mesh}, {"planes", opt.planes}, {"params", opt.params},
                         {"guide_curves", opt.guide_curves}};
     report["threads"] = omp_get_max_threads();  // what the assignment ran with
     report["seconds"] = {{"read", read_seconds}, {"assign", assign_seconds}};
-    {
-      std::ofstream out(staging.path(opt.name + "_report.json"));
-      out << report.dump(2) << "\n";
-      if (!out) throw std::runtime_error(opt.out + ": cannot write the report");
-    }
+    next(opt.name + "_report.json");
+    gisim::core::write_atomically(staging.path(opt.name + "_report.json"),
+                                  [&](std::ostream& out) { out << report.dump(2) << "\n"; });
     if (opt.glyphs) {
+      next(opt.name + "_lines.vtp");
       gisim::fiber::write_fiber_lines(staging.path(opt.name + "_lines.vtp"), field, mesh, opt.glyph_length);
-      if (!field.guide_curves.empty())
+      if (!field.guide_curves.empty()) {
+        next(opt.name + "_guide_curves.vtp");
         gisim::fiber::write_guide_curves(staging.path(opt.name + "_guide_curves.vtp"), field.guide_curves);
+      }
     }
     staging.commit();
+    progress.end();
 
     // 5. Report the figures that say whether the fibers are usable.
     if (!opt.quiet) {
@@ -122,14 +122,15 @@ int main(int argc, char** argv) {
                   << " with fiber, axis deviation P95 " << q.axis_deviation.p95 << " deg, neighbour angle P95 "
                   << q.neighbour_angle.p95 << " deg" << std::endl;
       }
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::ostringstream line;
-      line << std::fixed << std::setprecision(3) << "done: " << mesh.tets.rows() << " elements; read " << read_seconds
-           << " s, assign " << assign_seconds << " s (" << std::setprecision(0)
-           << mesh.tets.rows() / std::max(assign_seconds, 1e-9) << " elements/s), total " << std::setprecision(3)
-           << total << " s (" << std::setprecision(0) << mesh.tets.rows() / std::max(total, 1e-9)
-           << " elements/s)";
-      progress(line.str());
+      const double total = progress.elapsed(), elements = static_cast<double>(mesh.tets.rows());
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "done: %ld elements; read %.3f s, assign %.3f s (%.0f elements/s), total %.3f s (%.0f elements/s), "
+                    "peak memory %.0f MB",
+                    static_cast<long>(mesh.tets.rows()), read_seconds, assign_seconds,
+                    elements / std::max(assign_seconds, 1e-9), total, elements / std::max(total, 1e-9),
+                    gisim::core::peak_rss_bytes() / 1e6);
+      progress.message(line);
     }
   } catch (const std::exception& e) {
     std::cerr << "fiber-assign: error: " << e.what() << std::endl;
