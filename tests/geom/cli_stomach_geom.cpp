@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -206,6 +207,31 @@ TEST(StomachGeomToolErrors, BadParametersGiveOneLineErrorAndNoOutput) {
     EXPECT_NE(r.output.find(message), std::string::npos) << args << " -> " << r.output;
     EXPECT_TRUE(empty_or_absent(out)) << args;
   }
+  fs::remove_all(out);
+}
+
+TEST(StomachGeomToolErrors, BadSetFileGivesOneLineNamingTheFileAndNoOutput) {
+  const fs::path out = fs::temp_directory_path() / "gisim_stomach_geom_bad_set_file";
+  const fs::path file = fs::temp_directory_path() / "gisim_stomach_geom_set_file.json";
+  fs::remove_all(out);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"mesh.size": 0.006, "mesh.size": 0.008})", ": field 'mesh.size' appears twice"},
+      {R"({"mesh.size": 0.006,)", ": invalid JSON"},
+      {R"([0.006])", ": field '(root)' = [0.006]: a JSON object"},
+      {R"({"mesh.size": -1})", "mesh.size = -1"},
+  };
+  for (const auto& [text, message] : cases) {
+    std::ofstream(file) << text;
+    const ToolRun r = run_tool("--quiet --out " + out.string() + " --set-file " + file.string());
+    EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << text << " -> " << r.output;
+    if (message[0] == ':') {
+      EXPECT_NE(r.output.find(file.string() + message), std::string::npos) << r.output;
+    }
+    EXPECT_TRUE(empty_or_absent(out)) << text;
+  }
+  fs::remove(file);
   fs::remove_all(out);
 }
 
