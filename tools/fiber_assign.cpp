@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     if (!opt.guide_curves.empty())
       guide_curves = std::make_unique<gisim::fiber::GuideCurvesFile>(
           gisim::fiber::read_guide_curves_file(opt.guide_curves));
+    gisim::geom::prepare_output_folder(opt.out);
 
     // 3. Assign fibers and activation planes, and measure them.
     gisim::fiber::FiberInputs inputs;

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     const StomachLayout layout(params.stomach, params.source);
     if (!opt.design_only && opt.out.empty())
       throw std::runtime_error("--out is required (the folder for the mesh, planes, report and surfaces)");
+    if (!opt.design_only) prepare_output_folder(opt.out);
 
     // 3. Echo every resolved option.
     if (!opt.quiet)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <csignal>
 #include <mutex>
 #include <set>
@@ -56,10 +57,18 @@ void remove_dead_staging_folders(const fs::path& out_dir) {
 
 }  // namespace
 
+void prepare_output_folder(const fs::path& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (!fs::is_directory(out_dir))
+    throw std::runtime_error(out_dir.string() + ": cannot create output folder" + (ec ? ": " + ec.message() : ""));
+  if (::access(out_dir.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(out_dir.string() + ": output folder is not writable: " + std::strerror(errno));
+}
+
 StagingDir::StagingDir(const fs::path& out_dir) : out_dir_(out_dir) {
   std::error_code ec;
-  fs::create_directories(out_dir_, ec);
-  if (!fs::is_directory(out_dir_)) throw std::runtime_error(out_dir_.string() + ": cannot create output folder");
+  prepare_output_folder(out_dir_);
   remove_dead_staging_folders(out_dir_);
   staging_ = out_dir_ / (kPrefix + std::to_string(::getpid()));
   fs::remove_all(staging_, ec);

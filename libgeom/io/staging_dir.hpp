@@ -31,6 +31,10 @@ class StagingDir {
   std::vector<std::string> names_;
 };
 
+/// Creates `out_dir` if needed and checks that files can be created in it, so that a tool fails
+/// before its long work rather than after it. Throws std::runtime_error naming the folder.
+void prepare_output_folder(const std::filesystem::path& out_dir);
+
 /// Makes SIGINT and SIGTERM remove the staging folder of every live StagingDir and then end the
 /// process by that signal as usual. Call at the start of main, before any other thread starts:
 /// the two signals are blocked in every thread created afterwards and taken by one watcher
