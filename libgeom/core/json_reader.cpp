@@ -40,28 +40,74 @@ bool Range::contains(double x) const { return std::isfinite(x) && x >= lo && x <
 Range positive(const std::string& unit, double hi) { return Range{0, hi, unit, true}; }
 Range between(double lo, double hi, const std::string& unit) { return Range{lo, hi, unit, false}; }
 
+namespace {
+
+// Where the parser is, for messages: one frame per open object or array.
+struct OpenValue {
+  bool object = false;
+  std::string path;            // of this object or array ("" for the root)
+  std::set<std::string> keys;  // object: keys seen so far
+  std::string key;             // object: the key whose value comes next
+  bool repeated = false;       // object: that key was seen before
+  std::size_t index = 0;       // array: the index of the element that comes next
+};
+
+std::string child_path(const OpenValue& v) {
+  if (!v.object) return v.path + "[" + std::to_string(v.index) + "]";
+  return v.path.empty() ? v.key : v.path + "." + v.key;
+}
+
+// Deeper nesting than any gisim file has; bounds the recursion of everything that walks a value.
+constexpr std::size_t kMaxDepth = 256;
+
+}  // namespace
+
 json parse_json(const std::string& text, const std::string& file) {
-  // Keys seen so far in each open object, innermost last: a repeated key is an error.
-  std::vector<std::set<std::string>> open_objects;
-  std::vector<std::string> path;
-  const json::parser_callback_t reject_duplicates = [&](int, json::parse_event_t event, json& parsed) {
+  std::vector<OpenValue> open;
+  const auto value_done = [&](const json& parsed) {
+    if (open.empty()) return;
+    OpenValue& parent = open.back();
+    if (parent.object && parent.repeated)
+      throw InputError(field_message(file, child_path(parent), parsed, "repeats a key of this object; each key may appear once"));
+    if (!parent.object) ++parent.index;
+  };
+  const auto start = [&](bool object) {
+    if (open.size() >= kMaxDepth)
+      throw InputError(file + ": invalid JSON: nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    OpenValue v;
+    v.object = object;
+    v.path = open.empty() ? std::string() : child_path(open.back());
+    open.push_back(std::move(v));
+  };
+  const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: open_objects.emplace_back(); break;
-      case json::parse_event_t::object_end: open_objects.pop_back(); break;
+      case json::parse_event_t::object_start: start(true); break;
+      case json::parse_event_t::array_start: start(false); break;
       case json::parse_event_t::key: {
-        const std::string key = parsed.get<std::string>();
-        if (!open_objects.back().insert(key).second)
-          throw InputError(file + ": field '" + key + "' appears twice in one object: each key may appear once");
+        OpenValue& o = open.back();
+        o.key = parsed.get<std::string>();
+        o.repeated = !o.keys.insert(o.key).second;
         break;
       }
-      default: break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        open.pop_back();
+        value_done(parsed);
+        break;
+      case json::parse_event_t::value: value_done(parsed); break;
     }
     return true;
   };
   try {
-    return json::parse(text, reject_duplicates);
+    return json::parse(text, track);
+  } catch (const json::out_of_range& e) {
+    // A number beyond double (1e400): name the field it was meant for.
+    std::string what = e.what(), token = "(a number)";
+    const auto quote = what.find('\'');
+    if (quote != std::string::npos && what.back() == '\'') token = what.substr(quote + 1, what.size() - quote - 2);
+    const std::string path = open.empty() ? std::string("(root)") : child_path(open.back());
+    throw InputError(file + ": field '" + path + "' = " + token + ": must be a number within the range of a double (about 1.8e308)");
   } catch (const json::exception& e) {
-    // parse_error (syntax) and out_of_range (a number beyond double, e.g. 1e400).
     std::string what = e.what();
     const auto bracket = what.find("] ");
     if (bracket != std::string::npos) what = what.substr(bracket + 2);
@@ -210,6 +256,26 @@ Eigen::Vector3d JsonReader::direction(const std::string& key) {
   if (!(largest > 0)) fail(key, "must be a non-zero direction");
   const Eigen::Vector3d scaled = v / largest;
   return scaled / scaled.norm();
+}
+
+std::vector<std::vector<double>> JsonReader::rows(const std::string& key, std::size_t min_rows, std::size_t max_rows,
+                                                  std::size_t n, const Range& range) {
+  const json& v = array(key, min_rows, max_rows);
+  const std::string allowed = "must be an array of " + std::to_string(n) + " numbers" +
+                              (range.lo == -HUGE_VAL && range.hi == HUGE_VAL ? std::string(" (finite)") : " in " + range.text());
+  std::vector<std::vector<double>> out;
+  out.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string row = path_of(key) + "[" + std::to_string(i) + "]";
+    if (!v[i].is_array() || v[i].size() != n) throw InputError(field_message(file_, row, v[i], allowed));
+    std::vector<double> x;
+    for (const json& e : v[i]) {
+      if (!e.is_number() || !range.contains(e.get<double>())) throw InputError(field_message(file_, row, v[i], allowed));
+      x.push_back(e.get<double>());
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
 }
 
 std::vector<std::string> JsonReader::texts(const std::string& key) {

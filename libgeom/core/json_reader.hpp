@@ -22,8 +22,9 @@ struct InputError : std::runtime_error {
 };
 
 /// Parses `path` as JSON. Throws InputError "PATH: ..." when it cannot be read (missing, a
-/// folder), is not valid JSON, holds a number out of double range, or repeats a key in one
-/// object (last-wins would silently drop a value).
+/// folder) or is not valid JSON, and "PATH: field 'a.b' = VALUE: ..." for a number out of
+/// double range (1e400) or a key repeated in one object (last-wins would silently drop a
+/// value).
 nlohmann::json load_json(const std::string& path);
 
 /// Parses `text` (from `file`, for messages) with the same rules as load_json.
@@ -77,6 +78,10 @@ class JsonReader {
   Eigen::Vector3d direction(const std::string& key);
   /// `n` numbers (n = 0: any count >= 1), each in `range`.
   std::vector<double> numbers(const std::string& key, std::size_t n, const Range& range = {});
+  /// An array of [min_rows, max_rows] rows, each an array of `n` numbers in `range`
+  /// (a polyline, a list of points); errors name the row ("key[i]").
+  std::vector<std::vector<double>> rows(const std::string& key, std::size_t min_rows, std::size_t max_rows,
+                                        std::size_t n, const Range& range = {});
   /// A list of non-empty strings (possibly empty).
   std::vector<std::string> texts(const std::string& key);
 
