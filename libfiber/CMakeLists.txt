@@ -5,8 +5,7 @@ find_package(CGAL REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(gisim_fiber STATIC
-  io/json_fields.cpp
-  io/planes_file.cpp
+  io/fiber_mesh_file.cpp
   io/fiber_params.cpp
   io/guide_curves_file.cpp
   io/fiber_output.cpp

@@ -10,8 +10,9 @@ file(GLOB_RECURSE SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_library(gisim_solver ${SOLVER_SOURCES})
 target_include_directories(gisim_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(gisim_solver PRIVATE ${HYPRE_INCLUDE_DIR})
-# gisim_geom: the structure reads the fiber .vtu that fiber-assign writes.
+# gisim_fiber: the structure reads the fiber .vtu with libfiber's reader; gisim_geom: the
+# section monitor reads the planes file with libgeom's.
 target_link_libraries(gisim_solver
-  PUBLIC gisim_geom Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PUBLIC gisim_fiber gisim_geom Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE ${HYPRE_LIBRARY} MPI::MPI_C MPI::MPI_CXX ${VTK_LIBRARIES})
 target_compile_options(gisim_solver PRIVATE -O3)

@@ -14,10 +14,11 @@
 #include <sstream>
 
 #include "libfiber/assign/fiber_assign.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
 #include "libfiber/io/fiber_output.hpp"
 #include "libfiber/io/fiber_params.hpp"
 #include "libfiber/io/guide_curves_file.hpp"
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libgeom/io/staging_dir.hpp"
 #include "libgeom/io/vtu_io.hpp"
 #include "libgeom/mesh/msh_io.hpp"
@@ -70,8 +71,8 @@ int main(int argc, char** argv) {
     const gisim::geom::TetMesh mesh = gisim::geom::read_msh(opt.mesh);
     // Initialising Gmsh sets OpenMP's thread count to Gmsh's General.NumThreads (1): restore it.
     omp_set_num_threads(threads);
-    const gisim::fiber::PlanesFile planes = gisim::fiber::read_planes_file(opt.planes);
-    gisim::fiber::check_planes_match_mesh(planes, mesh, opt.planes, opt.mesh);
+    const gisim::geom::PlanesFile planes = gisim::geom::read_planes_file(opt.planes);
+    gisim::geom::check_planes_match_mesh(planes, mesh, opt.planes, opt.mesh);
     const gisim::fiber::FiberParams params = gisim::fiber::read_fiber_params(opt.params);
     std::unique_ptr<gisim::fiber::GuideCurvesFile> guide_curves;
     if (!opt.guide_curves.empty())
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
     // 4. Write everything into a staging folder and move it into place only when all succeeded.
     progress("writing " + opt.out);
     gisim::geom::StagingDir staging(opt.out);
-    gisim::geom::write_vtu(staging.path(opt.name + ".vtu"), mesh, gisim::fiber::fiber_cell_fields(field));
+    gisim::fiber::write_fiber_mesh(staging.path(opt.name + ".vtu"), gisim::fiber::make_fiber_mesh(mesh, field));
     nlohmann::json report = gisim::fiber::fiber_report(field, planes, params);
     report["inputs"] = {{"mesh", opt.mesh}, {"planes", opt.planes}, {"params", opt.params},
                         {"guide_curves", opt.guide_curves}};

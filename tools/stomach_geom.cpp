@@ -14,6 +14,7 @@
 #include "libgeom/cad/model_cad.hpp"
 #include "libgeom/checks/surface_checks.hpp"
 #include "libgeom/io/model_files.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libgeom/io/staging_dir.hpp"
 #include "libgeom/io/surface_io.hpp"
 #include "libgeom/io/vtu_io.hpp"
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
     write_vtu(staging.path(name + ".vtu"), mesh, fields);
     const std::string ext = surface_format == "stl-ascii" ? "stl" : surface_format;
     for (const auto& [n, s] : surfaces) write_surface(staging.path(name + "_" + n + "." + ext), s, surface_format);
-    write_json_file(staging.path("planes.json"), planes_json(layout, params, kind));
+    write_planes_file(staging.path("planes.json"), make_planes_file(layout, params, kind));
     write_midplane_csv(staging.path(name + "_midplane.csv"), mesh);
     progress.end();
     progress.begin("report");

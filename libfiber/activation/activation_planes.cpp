@@ -5,7 +5,7 @@
 namespace gisim::fiber {
 
 ActivationBands assign_activation_planes(const geom::Points3& centroids, const std::vector<int>& elements,
-                                         const std::vector<SectionPlane>& planes, double band_half_width,
+                                         const std::vector<geom::SectionPlane>& planes, double band_half_width,
                                          double section_margin) {
   const long m = centroids.rows();
   const int np = static_cast<int>(planes.size());
@@ -22,7 +22,7 @@ ActivationBands assign_activation_planes(const geom::Points3& centroids, const s
     int best = 0, other = 0, candidates = 0;
     double best_abs = INFINITY, best_signed = 0.0;
     for (int k = 0; k < np; ++k) {
-      const SectionPlane& p = planes[static_cast<std::size_t>(k)];
+      const geom::SectionPlane& p = planes[static_cast<std::size_t>(k)];
       const Eigen::Vector3d r = c - p.origin;
       const double d = r.dot(p.normal);
       if (std::abs(d) > band_half_width) continue;

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 
 namespace gisim::fiber {
 
@@ -26,7 +26,7 @@ struct ActivationBands {
 /// The element is assigned to the nearest such plane; overlaps are counted, not resolved silently.
 /// Inputs: centroids M x 3 [m], elements, planes, band_half_width [m], section_margin [m].
 ActivationBands assign_activation_planes(const geom::Points3& centroids, const std::vector<int>& elements,
-                                         const std::vector<SectionPlane>& planes, double band_half_width,
+                                         const std::vector<geom::SectionPlane>& planes, double band_half_width,
                                          double section_margin);
 
 }  // namespace gisim::fiber

@@ -59,7 +59,7 @@ std::vector<int> elements_of_region(const geom::TetMesh& mesh, int region) {
 
 FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
   const geom::TetMesh& mesh = *in.mesh;
-  const PlanesFile& planes = *in.planes;
+  const geom::PlanesFile& planes = *in.planes;
   const FiberParams& params = *in.params;
   const long m = mesh.tets.rows();
   check_layers(in);

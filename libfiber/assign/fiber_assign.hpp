@@ -11,7 +11,7 @@
 #include "libfiber/activation/activation_planes.hpp"
 #include "libfiber/io/fiber_params.hpp"
 #include "libfiber/io/guide_curves_file.hpp"
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libfiber/longitudinal/guide_curves.hpp"
 #include "libfiber/quality/fiber_quality.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
@@ -20,7 +20,7 @@ namespace gisim::fiber {
 
 struct FiberInputs {
   const geom::TetMesh* mesh = nullptr;
-  const PlanesFile* planes = nullptr;
+  const geom::PlanesFile* planes = nullptr;
   const FiberParams* params = nullptr;
   const GuideCurvesFile* guide_curves = nullptr;  // may be null when no layer uses guide curves
   // File names, used only in error messages.

@@ -5,7 +5,7 @@
 namespace gisim::fiber {
 
 long assign_esophagus_fibers(const geom::Points3& centroids, const std::vector<int>& elements,
-                             const EsophagusAxis& axis, FiberKind kind, geom::Points3& fibers) {
+                             const geom::EsophagusAxis& axis, FiberKind kind, geom::Points3& fibers) {
   long on_axis = 0;
   const Eigen::Vector3d d = axis.direction;
   const long n = static_cast<long>(elements.size());

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "libfiber/io/fiber_params.hpp"
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 
 namespace gisim::fiber {
 
@@ -16,6 +16,6 @@ namespace gisim::fiber {
 /// Returns the number of elements on the axis itself, whose circular direction is undefined
 /// (they get an arbitrary unit vector normal to the axis).
 long assign_esophagus_fibers(const geom::Points3& centroids, const std::vector<int>& elements,
-                             const EsophagusAxis& axis, FiberKind kind, geom::Points3& fibers);
+                             const geom::EsophagusAxis& axis, FiberKind kind, geom::Points3& fibers);
 
 }  // namespace gisim::fiber

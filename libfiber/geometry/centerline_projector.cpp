@@ -19,10 +19,10 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 }  // namespace
 
 struct CenterlineProjector::Impl {
-  const Centerline& centerline;
+  const geom::Centerline& centerline;
   std::vector<Segment> segments;
   Tree tree;
-  explicit Impl(const Centerline& c) : centerline(c) {
+  explicit Impl(const geom::Centerline& c) : centerline(c) {
     for (long i = 0; i + 1 < c.points.rows(); ++i)
       segments.emplace_back(Kernel::Point_3(c.points(i, 0), c.points(i, 1), c.points(i, 2)),
                             Kernel::Point_3(c.points(i + 1, 0), c.points(i + 1, 1), c.points(i + 1, 2)));
@@ -39,7 +39,7 @@ struct CenterlineProjector::Impl {
   }
 };
 
-CenterlineProjector::CenterlineProjector(const Centerline& centerline) : impl_(std::make_unique<Impl>(centerline)) {}
+CenterlineProjector::CenterlineProjector(const geom::Centerline& centerline) : impl_(std::make_unique<Impl>(centerline)) {}
 CenterlineProjector::~CenterlineProjector() = default;
 
 CenterlinePoint CenterlineProjector::project(const Eigen::Vector3d& p) const {
@@ -59,7 +59,7 @@ CenterlinePoint CenterlineProjector::at(double s) const {
   return impl_->on_segment(i, (s - arc(i)) / (arc(i + 1) - arc(i)));
 }
 
-void section_axes_at(const PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
+void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
                      Eigen::Vector3d& major, Eigen::Vector3d& minor) {
   const auto& p = planes.planes;
   Eigen::Vector3d m;

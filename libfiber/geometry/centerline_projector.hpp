@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 
 namespace gisim::fiber {
 
@@ -18,7 +18,7 @@ struct CenterlinePoint {
 class CenterlineProjector {
  public:
   /// Builds an AABB tree over the P - 1 centerline segments.
-  explicit CenterlineProjector(const Centerline& centerline);
+  explicit CenterlineProjector(const geom::Centerline& centerline);
   ~CenterlineProjector();
   CenterlineProjector(const CenterlineProjector&) = delete;
   CenterlineProjector& operator=(const CenterlineProjector&) = delete;
@@ -36,7 +36,7 @@ class CenterlineProjector {
 /// In-plane axes of the section normal to the centerline at arc length s: the planes' major axes
 /// interpolated linearly in arc length between the two planes around s (the first or last plane's
 /// axis outside them), made orthogonal to `tangent`. Outputs unit major and minor = tangent x major.
-void section_axes_at(const PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
+void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
                      Eigen::Vector3d& major, Eigen::Vector3d& minor);
 
 }  // namespace gisim::fiber

@@ -31,17 +31,7 @@ void write_polydata(const std::string& path, vtkPolyData* data) {
 
 }  // namespace
 
-geom::CellFields fiber_cell_fields(const FiberField& field) {
-  geom::CellFields f;
-  f.ints.emplace_back("fiber_kind", field.fiber_kind);
-  f.ints.emplace_back("activation_plane", field.activation.plane);
-  f.reals.emplace_back("fiber", Eigen::MatrixXd(field.fiber));
-  f.reals.emplace_back("plane_distance", Eigen::MatrixXd(field.activation.distance));
-  f.reals.emplace_back("arc_length", Eigen::MatrixXd(field.arc_length));
-  return f;
-}
-
-nlohmann::json fiber_report(const FiberField& field, const PlanesFile& planes, const FiberParams& params) {
+nlohmann::json fiber_report(const FiberField& field, const geom::PlanesFile& planes, const FiberParams& params) {
   nlohmann::json j;
   j["format"] = "gisim-fiber-report";
   j["version"] = 1;

@@ -50,7 +50,7 @@ struct FiberParams {
 
 /// Reads and validates a parameter file; unknown keys, unknown methods, a method that does not
 /// give the stated kind, or missing surfaces for a method that needs them are errors.
-/// Throws std::runtime_error "<path>: field '<field>' = <value>: <allowed>".
+/// Throws core::InputError "PATH: field 'a.b' = VALUE: what is allowed".
 FiberParams read_fiber_params(const std::string& path);
 
 /// "none", "circular", "longitudinal".

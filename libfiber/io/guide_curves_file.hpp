@@ -37,7 +37,7 @@ struct GuideCurvesFile {
 /// Reads and validates a guide-curve file (known keys only, exactly one of plane /
 /// arc_fraction / point per control point, at least 2 curves of at least 4 points).
 /// Plane indices are checked against the planes file later, when the points are placed.
-/// Throws std::runtime_error "<path>: field '<field>' = <value>: <allowed>".
+/// Throws core::InputError "PATH: field 'a.b' = VALUE: what is allowed".
 GuideCurvesFile read_guide_curves_file(const std::string& path);
 
 }  // namespace gisim::fiber

@@ -20,7 +20,7 @@ std::string num(double v) {
 }
 
 Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::string& field, const GuideCurvesFile& file,
-                                    const PlanesFile& planes, const std::string& planes_path,
+                                    const geom::PlanesFile& planes, const std::string& planes_path,
                                     const CenterlineProjector& centerline, const SurfaceLocator& surface,
                                     const SurfaceRayCaster& rays,
                                     const std::string& surface_name, double max_offset) {
@@ -39,7 +39,7 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
     if (cp.plane > count)
       throw std::runtime_error(file.path + ": field '" + field + ".plane' = " + std::to_string(cp.plane) +
                                ": allowed 1.." + std::to_string(count) + " (the planes of " + planes_path + ")");
-    const SectionPlane& p = planes.planes[static_cast<std::size_t>(cp.plane - 1)];
+    const geom::SectionPlane& p = planes.planes[static_cast<std::size_t>(cp.plane - 1)];
     origin = p.origin;
     major = p.major_axis;
     minor = p.minor_axis;
@@ -61,7 +61,7 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
 
 }  // namespace
 
-std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const PlanesFile& planes,
+std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const geom::PlanesFile& planes,
                                            const std::string& planes_path,
                                            const CenterlineProjector& centerline,
                                            const SurfaceLocator& surface, const SurfaceRayCaster& rays,

@@ -9,7 +9,7 @@
 #include "libfiber/geometry/centerline_projector.hpp"
 #include "libfiber/geometry/surface_locator.hpp"
 #include "libfiber/io/guide_curves_file.hpp"
-#include "libfiber/io/planes_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 
 namespace gisim::fiber {
 
@@ -30,7 +30,7 @@ struct GuideCurve {
 /// exist in `planes` (`planes_path`), a ray misses the surface (`surface_name`), an explicit
 /// point is too far from it, two consecutive control points coincide, or a curve does not
 /// advance along the centerline.
-std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const PlanesFile& planes,
+std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const geom::PlanesFile& planes,
                                            const std::string& planes_path,
                                            const CenterlineProjector& centerline,
                                            const SurfaceLocator& surface, const SurfaceRayCaster& rays,

@@ -8,7 +8,6 @@
 namespace gisim::geom {
 
 namespace {
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 nlohmann::json table1_json(const Table1Figures& t) {
   return {{"lesser_curvature_m", t.lesser_curvature}, {"greater_curvature_m", t.greater_curvature},
@@ -29,54 +28,6 @@ Table1Figures paper_table1() {
   t.cm_thickness = 0.00275;
   t.lm_thickness = 0.00275;
   return t;
-}
-
-nlohmann::json planes_json(const StomachLayout& layout, const GeometryParams& params, ModelKind kind) {
-  nlohmann::json j;
-  j["format"] = "gisim-planes";
-  j["version"] = 1;
-  j["units"] = "m";
-  j["model"] = to_string(kind);
-  const double L = layout.total_length();
-  const int n = std::max(200, static_cast<int>(std::ceil(L / 0.001)));
-  nlohmann::json samples = nlohmann::json::array();
-  for (int i = 0; i <= n; ++i) {
-    const double s = L * i / n;
-    samples.push_back({{"s", s}, {"point", vec(layout.center(s))}, {"tangent", vec(layout.tangent(s))}});
-  }
-  j["centerline"] = {{"length", L}, {"samples", samples}};
-  nlohmann::json planes = nlohmann::json::array();
-  for (const auto& p : layout.planes())
-    planes.push_back({{"index", p.index},
-                      {"name", p.name},
-                      {"origin", vec(p.origin)},
-                      {"normal", vec(p.normal)},
-                      {"major_axis", vec(p.major_axis)},
-                      {"minor_axis", vec(p.minor_axis)},
-                      {"semi_major", p.semi_major},
-                      {"semi_minor", p.semi_minor},
-                      {"arc_length", p.arc_length}});
-  j["planes"] = planes;
-  // The guide curves on the cavity wall in the symmetry plane, for viewing and for tools that
-  // need the curvatures (sampled like the centerline, from plane 1 to the last plane).
-  nlohmann::json lesser = nlohmann::json::array(), greater = nlohmann::json::array();
-  const double s1 = layout.plane(1).arc_length;
-  for (int i = 0; i <= n; ++i) {
-    const double s = s1 + (L - s1) * i / n;
-    lesser.push_back(vec(layout.lesser_point(s)));
-    greater.push_back(vec(layout.greater_point(s)));
-  }
-  j["guide_curves"] = {{"lesser", lesser}, {"greater", greater}};
-  j["cardia"] = vec(layout.dome_point(params.esophagus.junction_angle));
-  if (kind != ModelKind::stomach) {
-    const EsophagusFrame f = esophagus_frame(layout, params.esophagus);
-    j["esophagus"] = {{"axis_origin", vec(f.origin)},
-                      {"axis_direction", vec(f.direction)},
-                      {"length", params.esophagus.length},
-                      {"les", {{"begin", params.esophagus.les_offset},
-                               {"end", params.esophagus.les_offset + params.esophagus.les_length}}}};
-  }
-  return j;
 }
 
 nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const Table1Figures& design,

@@ -1,6 +1,6 @@
 #pragma once
-// The JSON files stomach-geom writes beside the mesh: the planes file (read by fiber-assign and
-// the solver) and the report (Table 1 as measured, mesh statistics, checks).
+// The JSON report stomach-geom writes beside the mesh (Table 1 as measured, mesh statistics,
+// checks) and its mid-plane section view. The planes file is libgeom/io/planes_file.hpp.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,12 +12,6 @@
 #include "libgeom/stomach/measure_mesh.hpp"
 
 namespace gisim::geom {
-
-/// The planes file ("format": "gisim-planes", version 1): the 14 section planes (origin, unit
-/// normal, unit major/minor axes, semi-axes, arc length from the fundus apex, name), the
-/// centerline sampled every ~1 mm from the apex with unit tangents, and for models with an
-/// esophagus its axis and LES band. All lengths in metres.
-nlohmann::json planes_json(const StomachLayout& layout, const GeometryParams& params, ModelKind kind);
 
 struct NamedCheck {
   std::string surface;

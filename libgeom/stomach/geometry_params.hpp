@@ -64,8 +64,8 @@ struct GeometryParams {
   MeshParams mesh;
 };
 
-/// Reads and validates a parameter file. Every error is a std::runtime_error naming the file,
-/// field, value and the allowed range; unknown keys are errors.
+/// Reads and validates a parameter file. Every error is a core::InputError
+/// "FILE: field 'a.b' = VALUE: what is allowed"; unknown keys are errors.
 GeometryParams read_geometry_params(const std::string& path);
 
 /// `key=value` overrides (dotted JSON path, value parsed as JSON, e.g. "mesh.size=0.004") are

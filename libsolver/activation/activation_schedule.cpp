@@ -4,8 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "libgeom/io/json_fields.hpp"
-#include "libsolver/structure/structure_mesh.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
 
 namespace gisim::solver {
 
@@ -13,8 +12,8 @@ namespace {
 
 void check_plane(const PlaneActivation& p) {
   const std::string who = "activation plane " + std::to_string(p.plane) + ": ";
-  if (p.plane < 1 || p.plane > kMaxActivationPlane)
-    throw std::invalid_argument(who + "id outside 1.." + std::to_string(kMaxActivationPlane));
+  if (p.plane < 1 || p.plane > fiber::kMaxActivationPlane)
+    throw std::invalid_argument(who + "id outside 1.." + std::to_string(fiber::kMaxActivationPlane));
   switch (p.law) {
     case ActivationLaw::Inactive:
       break;
@@ -41,7 +40,7 @@ void check_plane(const PlaneActivation& p) {
 }  // namespace
 
 ActivationSchedule::ActivationSchedule(std::vector<PlaneActivation> planes, double sigma)
-    : planes_(std::move(planes)), index_of_plane_(kMaxActivationPlane + 1, -1), sigma_(sigma) {
+    : planes_(std::move(planes)), index_of_plane_(fiber::kMaxActivationPlane + 1, -1), sigma_(sigma) {
   if (!(sigma > 0 && std::isfinite(sigma))) throw std::invalid_argument("activation schedule: sigma must be positive");
   for (std::size_t i = 0; i < planes_.size(); ++i) {
     check_plane(planes_[i]);
@@ -51,54 +50,49 @@ ActivationSchedule::ActivationSchedule(std::vector<PlaneActivation> planes, doub
   }
 }
 
-ActivationSchedule ActivationSchedule::from_json(const nlohmann::json& root_json, const std::string& file) {
-  geom::JsonFields root(root_json, file, "");
-  if (root.string("format") != "gisim-activation") root.fail("format", "must be \"gisim-activation\"");
-  root.integer_or("version", 1, 1, 1);
-  const double sigma = root.number_or("sigma", 1.0, 1e-3, 1e3, "");
-  const nlohmann::json& list = root.array("planes", 0, kMaxActivationPlane);
+ActivationSchedule ActivationSchedule::from_json(core::JsonReader root) {
+  using core::between;
+  root.choice("format", {"gisim-activation"});
+  root.integer("version", 1, 1, 1);
+  const double sigma = root.number("sigma", ActivationSchedule().sigma(), between(1e-3, 1e3));
   std::vector<PlaneActivation> planes;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    geom::JsonFields f(list[i], file, "planes[" + std::to_string(i) + "]");
+  for (core::JsonReader& f : root.objects("planes", 0, fiber::kMaxActivationPlane)) {
     PlaneActivation p;
-    p.plane = f.integer_or("plane", 0, 1, kMaxActivationPlane);
-    if (p.plane == 0) f.fail("plane", "is missing (an integer 1.." + std::to_string(kMaxActivationPlane) + ")");
-    const std::string law = f.string("law");
-    if (law != "inactive" && law != "gaussian" && law != "hold" && law != "ramp")
-      f.fail("law", "= \"" + law + "\" is not one of: inactive, gaussian, hold, ramp");
+    p.plane = int(f.integer("plane", 1, fiber::kMaxActivationPlane));
+    const std::string law = f.choice("law", {"inactive", "gaussian", "hold", "ramp"});
     if (law == "gaussian") {
       p.law = ActivationLaw::Gaussian;
-      p.t_a = f.number("t_a", -1e6, 1e6, "s");
-      p.t_b = f.number("t_b", -1e6, 1e6, "s");
-      p.r_max = f.number("r_max", 0, 0.999, "");
+      p.t_a = f.number("t_a", between(-1e6, 1e6, "s"));
+      p.t_b = f.number("t_b", between(-1e6, 1e6, "s"));
+      p.r_max = f.number("r_max", between(0, 0.999));
       if (!(p.t_b > p.t_a)) f.fail("t_b", "must be greater than t_a");
     } else if (law == "hold") {
       p.law = ActivationLaw::Hold;
-      p.t_a = f.number("t_a", -1e6, 1e6, "s");
-      p.t_hold = f.number("t_hold", -1e6, 1e6, "s");
-      p.r_max = f.number("r_max", 0, 0.999, "");
+      p.t_a = f.number("t_a", between(-1e6, 1e6, "s"));
+      p.t_hold = f.number("t_hold", between(-1e6, 1e6, "s"));
+      p.r_max = f.number("r_max", between(0, 0.999));
       if (!(p.t_hold > p.t_a)) f.fail("t_hold", "must be greater than t_a");
     } else if (law == "ramp") {
       p.law = ActivationLaw::Ramp;
-      const nlohmann::json& t = f.array("times", 1, 10000);
-      const nlohmann::json& l = f.array("lambda", 1, 10000);
-      if (t.size() != l.size()) f.fail("lambda", "must have as many entries as times");
-      p.times = f.numbers(t, f.path("times"), t.size(), -1e6, 1e6, "s");
-      p.lambda = f.numbers(l, f.path("lambda"), l.size(), 1e-3, 10, "");
+      p.times = f.numbers("times", 0, between(-1e6, 1e6, "s"));
+      p.lambda = f.numbers("lambda", 0, between(1e-3, 10));
+      if (p.times.size() > 10000) f.fail("times", "must have at most 10000 entries");
+      if (p.times.size() != p.lambda.size()) f.fail("lambda", "must have as many entries as times");
       for (std::size_t k = 1; k < p.times.size(); ++k)
         if (!(p.times[k] > p.times[k - 1])) f.fail("times", "must be strictly increasing");
     }
-    f.reject_unknown_keys();
+    f.finish();
     for (const auto& q : planes)
-      if (q.plane == p.plane) f.fail("plane", "= " + std::to_string(p.plane) + " is listed twice");
+      if (q.plane == p.plane) f.fail("plane", "is listed twice");
     planes.push_back(std::move(p));
   }
-  root.reject_unknown_keys();
+  root.finish();
   return ActivationSchedule(std::move(planes), sigma);
 }
 
 ActivationSchedule ActivationSchedule::load(const std::string& path) {
-  return from_json(geom::load_json_file(path), path);
+  const nlohmann::json j = core::load_json(path);
+  return from_json(core::JsonReader(j, path));
 }
 
 nlohmann::json ActivationSchedule::to_json() const {

@@ -25,6 +25,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libgeom/core/json_reader.hpp"
+
 namespace gisim::solver {
 
 enum class ActivationLaw { Inactive, Gaussian, Hold, Ramp };
@@ -50,9 +52,10 @@ class ActivationSchedule {
   ///   {"plane": 4, "law": "gaussian", "t_a": 1.0, "t_b": 1.5, "r_max": 0.2},
   ///   {"plane": 12, "law": "hold", "t_a": 0.0, "t_hold": 1.0, "r_max": 0.2},
   ///   {"plane": 13, "law": "ramp", "times": [0, 1], "lambda": [0.8, 1.0]},
-  ///   {"plane": 1, "law": "inactive"}]}. Unknown keys, missing or out-of-range values,
-  /// duplicate planes throw std::runtime_error "FILE: field ...".
-  static ActivationSchedule from_json(const nlohmann::json& root, const std::string& file);
+  ///   {"plane": 1, "law": "inactive"}]} (the object `root` reads: a whole file or a case's
+  /// "activation"). Unknown keys, missing or out-of-range values, duplicate planes throw
+  /// core::InputError "FILE: field 'a.b' = VALUE: what is allowed".
+  static ActivationSchedule from_json(core::JsonReader root);
   static ActivationSchedule load(const std::string& path);
   /// The schedule in the format from_json reads.
   nlohmann::json to_json() const;

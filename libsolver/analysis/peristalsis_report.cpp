@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "libgeom/io/json_fields.hpp"
+#include "libgeom/core/json_reader.hpp"
 
 namespace gisim::solver {
 
@@ -85,25 +85,25 @@ class CsvColumns {
 };
 
 RunSummaryRecord read_run_summary(const std::string& path) {
-  const nlohmann::json root_json = geom::load_json_file(path);
+  const nlohmann::json root_json = core::load_json(path);
   // Not strict about unknown keys: the solver may add fields without breaking the report.
-  geom::JsonFields root(root_json, path, "");
+  core::JsonReader root(root_json, path);
   constexpr double kBig = 1e18;
   RunSummaryRecord s;
-  s.steps = static_cast<long>(root.number("steps", 0, kBig, ""));
-  s.final_time_s = root.number("final_time_s", 0, kBig, "s");
-  s.wall_s = root.number("wall_s", 0, kBig, "s");
-  s.setup_s = root.number("setup_s", 0, kBig, "s");
-  s.threads = static_cast<int>(root.number("threads", 0, 1e6, ""));
-  s.peak_rss_bytes = root.number("peak_rss_bytes", 0, kBig, "bytes");
-  s.cells = static_cast<long>(root.number("cells", 0, kBig, ""));
-  s.structure_nodes = static_cast<long>(root.number("structure_nodes", 0, kBig, ""));
-  s.structure_elements = static_cast<long>(root.number("structure_elements", 0, kBig, ""));
-  geom::JsonFields sec = root.object("seconds");
-  s.structure_forces_s = sec.number("structure_forces", 0, kBig, "s");
-  s.coupling_s = sec.number("coupling", 0, kBig, "s");
-  s.fluid_s = sec.number("fluid", 0, kBig, "s");
-  s.output_s = sec.number("output", 0, kBig, "s");
+  s.steps = static_cast<long>(root.number("steps", core::between(0, kBig, "")));
+  s.final_time_s = root.number("final_time_s", core::between(0, kBig, "s"));
+  s.wall_s = root.number("wall_s", core::between(0, kBig, "s"));
+  s.setup_s = root.number("setup_s", core::between(0, kBig, "s"));
+  s.threads = static_cast<int>(root.number("threads", core::between(0, 1e6, "")));
+  s.peak_rss_bytes = root.number("peak_rss_bytes", core::between(0, kBig, "bytes"));
+  s.cells = static_cast<long>(root.number("cells", core::between(0, kBig, "")));
+  s.structure_nodes = static_cast<long>(root.number("structure_nodes", core::between(0, kBig, "")));
+  s.structure_elements = static_cast<long>(root.number("structure_elements", core::between(0, kBig, "")));
+  core::JsonReader sec = root.object("seconds");
+  s.structure_forces_s = sec.number("structure_forces", core::between(0, kBig, "s"));
+  s.coupling_s = sec.number("coupling", core::between(0, kBig, "s"));
+  s.fluid_s = sec.number("fluid", core::between(0, kBig, "s"));
+  s.output_s = sec.number("output", core::between(0, kBig, "s"));
   return s;
 }
 

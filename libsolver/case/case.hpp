@@ -4,10 +4,10 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "libgeom/core/json_reader.hpp"
 #include "libsolver/activation/activation_schedule.hpp"
 #include "libsolver/coupling/ibfe_coupling.hpp"
 #include "libsolver/fluid/flow_solver.hpp"
@@ -17,10 +17,9 @@
 
 namespace gisim::solver {
 
-/// A one-line validation error: "<file>: <field> = <value>: <problem>".
-struct CaseError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// A one-line validation error of a case or of a file it names:
+/// "FILE: field 'a.b' = VALUE: what is allowed".
+using CaseError = core::InputError;
 
 struct OutputSettings {
   double interval = 0;          ///< simulated seconds between field outputs (0: first and last only)
@@ -43,7 +42,7 @@ struct StructureSettings {
   ActivationSchedule activation;           ///< lambda(t) per activation plane (default: none)
   IBFEOptions coupling;                    ///< kernel, interaction point density, mass
   double cfl = 0.5;                        ///< dt <= cfl * h / c_structure
-  std::vector<std::string> cavity_layers;  ///< layers bounding the cavity (empty: no cavity diagnostics)
+  std::vector<std::string> cavity_layers = {"CM"};  ///< layers bounding the cavity (empty: no cavity diagnostics)
   std::string sections;                    ///< stomach-geom planes.json for lumen sections ("" none)
 };
 
@@ -58,11 +57,13 @@ struct Case {
   std::optional<StructureSettings> structure;
 };
 
-/// Validates j (from file `source`) and fills every default. Unknown keys, wrong
-/// types and out-of-range values throw CaseError naming field, value and what is allowed.
+/// Validates j (from file `source`) and fills every default (those of the structs above and
+/// of FlowParameters; dt_max defaults to end / 10). Unknown keys, wrong types, out-of-range
+/// values and union/difference nested deeper than 32 levels throw CaseError naming field,
+/// value and what is allowed; so do the material, activation and fiber mesh files it names.
 Case parse_case(const nlohmann::json& j, const std::string& source);
 
-/// Reads and parses a case file; a missing file or JSON syntax error is a CaseError.
+/// Reads and parses a case file (core::load_json); a missing file or invalid JSON is a CaseError.
 Case load_case(const std::string& path);
 
 /// The resolved case (all defaults filled) in the case-file format.

@@ -47,7 +47,7 @@ struct FlowParameters {
   int reinit_interval = 10;                           ///< steps between reinitialisations (0: never)
   double poisson_tolerance = 1e-9;                    ///< relative residual
   int poisson_max_iterations = 200;
-  double max_velocity = 1e3;                          ///< [m/s] runaway guard
+  double max_velocity = 100;                          ///< [m/s] runaway guard
 };
 
 /// Which bound set the time step.

@@ -4,77 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 namespace gisim::solver {
 
-namespace {
-
-Eigen::Vector3d vec3(const nlohmann::json& p, const char* key, const std::string& where) {
-  if (!p.contains(key) || !p[key].is_array() || p[key].size() != 3) throw std::runtime_error(where + "." + key + ": must be 3 numbers");
-  Eigen::Vector3d v;
-  for (int d = 0; d < 3; ++d) {
-    if (!p[key][d].is_number() || !std::isfinite(p[key][d].get<double>())) throw std::runtime_error(where + "." + key + ": must be 3 finite numbers");
-    v[d] = p[key][d].get<double>();
-  }
-  return v;
-}
-
-double positive(const nlohmann::json& p, const char* key, const std::string& where) {
-  if (!p.contains(key) || !p[key].is_number() || !(p[key].get<double>() > 0) || !std::isfinite(p[key].get<double>()))
-    throw std::runtime_error(where + "." + key + " = " + (p.contains(key) ? p[key].dump() : std::string("(missing)")) + ": must be a positive number [m]");
-  return p[key].get<double>();
-}
-
-}  // namespace
-
-std::vector<SectionPlaneSpec> read_section_planes(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the planes file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
-  if (!j.contains("planes") || !j["planes"].is_array() || j["planes"].empty())
-    throw std::runtime_error(path + ": field 'planes' must be a non-empty array (a stomach-geom planes.json)");
-  std::vector<SectionPlaneSpec> out;
-  for (std::size_t i = 0; i < j["planes"].size(); ++i) {
-    const auto& p = j["planes"][i];
-    const std::string where = path + ": planes[" + std::to_string(i) + "]";
-    SectionPlaneSpec s;
-    if (!p.contains("index") || !p["index"].is_number_integer() || p["index"].get<int>() < 1)
-      throw std::runtime_error(where + ".index: must be a positive integer");
-    s.index = p["index"].get<int>();
-    s.origin = vec3(p, "origin", where);
-    s.normal = vec3(p, "normal", where);
-    s.major_axis = vec3(p, "major_axis", where);
-    s.minor_axis = vec3(p, "minor_axis", where);
-    for (Eigen::Vector3d* v : {&s.normal, &s.major_axis, &s.minor_axis}) {
-      if (v->norm() < 1e-12) throw std::runtime_error(where + ": normal and axes must be non-zero");
-      v->normalize();
-    }
-    s.semi_major = positive(p, "semi_major", where);
-    s.semi_minor = positive(p, "semi_minor", where);
-    out.push_back(s);
-  }
-  return out;
-}
-
-SectionMonitor::SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall,
+SectionMonitor::SectionMonitor(std::vector<geom::SectionPlane> planes, std::vector<std::array<int, 3>> wall,
                                const geom::Points3& reference, double h, double reach)
     : wall_(std::move(wall)), spacing_(0.5 * h), reach_(reach) {
-  for (const SectionPlaneSpec& p : planes) {
+  for (const geom::SectionPlane& p : planes) {
     cut(reference, p);
     if (!segments_.empty()) planes_.push_back(p);
   }
 }
 
-void SectionMonitor::cut(const geom::Points3& x, const SectionPlaneSpec& pl) {
+void SectionMonitor::cut(const geom::Points3& x, const geom::SectionPlane& pl) {
   const double radius = reach_ * std::max(pl.semi_major, pl.semi_minor);
   segments_.clear();
   std::array<Eigen::Vector3d, 2> piece;
@@ -94,7 +36,7 @@ void SectionMonitor::measure(const geom::Points3& x, const FaceField& u, const M
                              std::vector<SectionMeasure>& out) {
   out.assign(planes_.size(), SectionMeasure{});
   for (std::size_t p = 0; p < planes_.size(); ++p) {
-    const SectionPlaneSpec& pl = planes_[p];
+    const geom::SectionPlane& pl = planes_[p];
     const double radius = reach_ * std::max(pl.semi_major, pl.semi_minor);
     // 1. Cut the wall: segments in plane coordinates (s along major, t along minor), each
     // directed along normal x wall normal so that every lumen loop runs the same way round.

@@ -1,6 +1,6 @@
 #pragma once
 // Lumen cross-sections of the deformed cavity at fixed planes (the stomach's section planes of
-// stomach-geom's planes.json): the lumen area in each plane and the fluid's axial velocity
+// stomach-geom's planes.json, read by geom::read_planes_file): the lumen area in each plane and the fluid's axial velocity
 // through it (along the plane normal, which points from the fundus toward the pylorus, the
 // direction the peristaltic wave travels; negative is retrograde).
 #include <Eigen/Core>
@@ -10,20 +10,10 @@
 
 #include "libsolver/coupling/mac_interaction.hpp"
 #include "libsolver/grid/grid.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 
 namespace gisim::solver {
-
-struct SectionPlaneSpec {
-  int index = 0;                       ///< plane number (1-based, as in planes.json)
-  Eigen::Vector3d origin, normal;      ///< [m], unit
-  Eigen::Vector3d major_axis, minor_axis;  ///< unit, in the plane
-  double semi_major = 0, semi_minor = 0;   ///< relaxed inner semi-axes [m]
-};
-
-/// Reads the "planes" of a stomach-geom planes.json. Throws std::runtime_error "PATH: ..." on a
-/// missing or malformed field (non-finite numbers, zero normals, non-positive semi-axes).
-std::vector<SectionPlaneSpec> read_section_planes(const std::string& path);
 
 struct SectionMeasure {
   double area = 0;        ///< lumen area [m^2]
@@ -40,10 +30,10 @@ class SectionMonitor {
   /// distant parts of the J-shaped stomach it also crosses. Planes that do not cut the wall in
   /// the reference state (e.g. one lying exactly on an open end) are left out: planes() lists
   /// the ones measured.
-  SectionMonitor(std::vector<SectionPlaneSpec> planes, std::vector<std::array<int, 3>> wall,
+  SectionMonitor(std::vector<geom::SectionPlane> planes, std::vector<std::array<int, 3>> wall,
                  const geom::Points3& reference, double h, double reach = 1.3);
 
-  const std::vector<SectionPlaneSpec>& planes() const { return planes_; }
+  const std::vector<geom::SectionPlane>& planes() const { return planes_; }
 
   /// One measure per plane at positions x (N x 3 [m]) with face velocity u (interpolated with
   /// `interaction`'s kernel). A plane that no longer meets the wall gets area 0 and velocity 0.
@@ -52,9 +42,9 @@ class SectionMonitor {
 
  private:
   /// Fills segments_ with the wall's cut by plane pl at positions x.
-  void cut(const geom::Points3& x, const SectionPlaneSpec& pl);
+  void cut(const geom::Points3& x, const geom::SectionPlane& pl);
 
-  std::vector<SectionPlaneSpec> planes_;
+  std::vector<geom::SectionPlane> planes_;
   std::vector<std::array<int, 3>> wall_;
   double spacing_, reach_;
   // Scratch, reused every call.

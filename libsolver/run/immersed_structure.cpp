@@ -18,7 +18,7 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
   if (!settings.cavity_layers.empty()) {
     cavity_ = std::make_unique<CavityMonitor>(mesh_.mesh, settings.cavity_layers, h, settings.mesh);
     if (!settings.sections.empty())
-      sections_ = std::make_unique<SectionMonitor>(read_section_planes(settings.sections), cavity_->wall(), mesh_.mesh.nodes, h);
+      sections_ = std::make_unique<SectionMonitor>(geom::read_planes_file(settings.sections).planes, cavity_->wall(), mesh_.mesh.nodes, h);
   } else if (!settings.sections.empty()) {
     throw std::runtime_error(settings.mesh + ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
   }
@@ -67,7 +67,7 @@ void ImmersedStructure::write_csv_values(std::ostream& out, Eigen::Index interac
 
 std::string ImmersedStructure::sections_header() const {
   std::string h = "step,t_s";
-  for (const SectionPlaneSpec& p : sections_->planes()) {
+  for (const geom::SectionPlane& p : sections_->planes()) {
     const std::string i = std::to_string(p.index);
     h += ",area_" + i + "_m2,axial_mean_" + i + "_m_s,axial_min_" + i + "_m_s,axial_max_" + i + "_m_s";
   }

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "libgeom/io/json_fields.hpp"
+#include "libgeom/core/json_reader.hpp"
 
 namespace gisim::solver {
 
@@ -17,30 +17,30 @@ const LayerMaterial& MaterialTable::of(const std::string& layer) const {
 
 namespace {
 
-LayerMaterial parse_layer(geom::JsonFields f, const LayerMaterial& base) {
+using core::between;
+
+LayerMaterial parse_layer(core::JsonReader f, const LayerMaterial& base) {
   LayerMaterial m;
-  m.matrix_modulus = f.number_or("matrix_modulus", base.matrix_modulus, 1e-6, 1e12, "Pa");
-  m.fiber_modulus = f.number_or("fiber_modulus", base.fiber_modulus, 0, 1e12, "Pa");
-  m.bulk_modulus = f.number_or("bulk_modulus", base.bulk_modulus, 0, 1e15, "Pa");
-  m.fiber_tension_only = f.boolean_or("fiber_tension_only", base.fiber_tension_only);
-  f.reject_unknown_keys();
+  m.matrix_modulus = f.number("matrix_modulus", base.matrix_modulus, between(1e-6, 1e12, "Pa"));
+  m.fiber_modulus = f.number("fiber_modulus", base.fiber_modulus, between(0, 1e12, "Pa"));
+  m.bulk_modulus = f.number("bulk_modulus", base.bulk_modulus, between(0, 1e15, "Pa"));
+  m.fiber_tension_only = f.boolean("fiber_tension_only", base.fiber_tension_only);
+  f.finish();
   return m;
 }
 
 }  // namespace
 
-MaterialTable parse_material_table(const nlohmann::json& block, const std::string& file) {
-  geom::JsonFields root(block, file, "");
+MaterialTable parse_material_table(core::JsonReader root) {
   MaterialTable table;
-  if (root.has("default")) table.fallback = parse_layer(root.object("default"), LayerMaterial{});
-  if (root.has("layers")) {
-    geom::JsonFields layers = root.object("layers");
-    for (const auto& item : block.at("layers").items()) {
-      if (item.key().empty()) layers.fail("", "has an empty layer name");
-      table.layers.emplace_back(item.key(), parse_layer(layers.object(item.key()), table.fallback));
-    }
+  table.fallback = parse_layer(root.object_or_empty("default"), table.fallback);
+  core::JsonReader layers = root.object_or_empty("layers");
+  for (auto it = layers.source().begin(); it != layers.source().end(); ++it) {
+    if (it.key().empty())
+      throw core::InputError(core::field_message(layers.file(), layers.path() + ".\"\"", it.value(), "a layer name must not be empty"));
+    table.layers.emplace_back(it.key(), parse_layer(layers.object(it.key()), table.fallback));
   }
-  root.reject_unknown_keys();
+  root.finish();
   return table;
 }
 
@@ -55,7 +55,8 @@ nlohmann::json to_json(const MaterialTable& table) {
 }
 
 MaterialTable load_material_table(const std::string& path) {
-  return parse_material_table(geom::load_json_file(path), path);
+  const nlohmann::json j = core::load_json(path);
+  return parse_material_table(core::JsonReader(j, path));
 }
 
 double strain_energy_density(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,

@@ -35,6 +35,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libgeom/core/json_reader.hpp"
+
 namespace gisim::solver {
 
 struct LayerMaterial {
@@ -54,9 +56,10 @@ struct MaterialTable {
 /// Parses a material block
 ///   {"default": {...}, "layers": {"CM": {"matrix_modulus": 400, "fiber_modulus": 4000,
 ///    "bulk_modulus": 40000, "fiber_tension_only": false}, ...}}
-/// Every key optional; unknown keys, non-finite or out-of-range values throw
-/// std::runtime_error "FILE: field ... ". Moduli in Pa.
-MaterialTable parse_material_table(const nlohmann::json& block, const std::string& file);
+/// (the object `block` reads, a whole file or a case's "materials"). Every key optional, each
+/// default the struct's; unknown keys, non-finite or out-of-range values throw
+/// core::InputError "FILE: field 'a.b' = VALUE: what is allowed". Moduli in Pa.
+MaterialTable parse_material_table(core::JsonReader block);
 
 /// Reads a material file (the block above at the root).
 MaterialTable load_material_table(const std::string& path);

@@ -1,7 +1,7 @@
 #pragma once
 // The immersed structure as fiber-assign writes it: linear tets (reference coordinates [m]),
-// per-cell layer, fiber direction and activation plane, read from the fiber .vtu and checked
-// as untrusted input.
+// per-cell layer, fiber direction and activation plane (libfiber/io/fiber_mesh_file.hpp owns
+// the file).
 #include <Eigen/Core>
 #include <string>
 
@@ -13,24 +13,16 @@ namespace gisim::solver {
 /// machine a parallel region costs more than the work of a small mesh.
 constexpr Eigen::Index kThreadedMinElements = 2048;
 
-/// Largest activation plane id accepted (the paper's stomach has 14 planes).
-constexpr int kMaxActivationPlane = 64;
-
 struct StructureMesh {
   geom::TetMesh mesh;               ///< nodes N x 3 [m], tets M x 4, tet_region, region_names
   geom::Points3 fiber;              ///< M x 3 unit fiber direction; zero rows for matrix-only cells
   Eigen::VectorXi fiber_kind;       ///< M: 0 none, 1 circular, 2 longitudinal
-  Eigen::VectorXi activation_plane; ///< M: 1..kMaxActivationPlane, 0 none
+  Eigen::VectorXi activation_plane; ///< M: 1..fiber::kMaxActivationPlane, 0 none
 };
 
-/// Reads `path` (.vtu of fiber-assign: int fields "layer", "fiber_kind", "activation_plane";
-/// real field "fiber" M x 3) and validates it with validate_structure. Throws
-/// std::runtime_error "PATH: field 'NAME' ..." on the first problem.
+/// Reads the fiber mesh file of fiber-assign with its one reader, fiber::read_fiber_mesh,
+/// which checks every field; throws core::InputError "PATH: field 'NAME[cell]' = ..." on the
+/// first problem.
 StructureMesh read_structure_vtu(const std::string& path);
-
-/// Checks sizes, fiber_kind in {0, 1, 2}, activation_plane in 0..kMaxActivationPlane, finite
-/// fibers of unit length (|a| within 1e-6 of 1) where fiber_kind > 0 and zero elsewhere.
-/// Throws std::runtime_error "SOURCE: field 'NAME' cell I ..." naming the first bad cell.
-void validate_structure(const StructureMesh& s, const std::string& source);
 
 }  // namespace gisim::solver

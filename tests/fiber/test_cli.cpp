@@ -167,7 +167,7 @@ TEST(Cli, UnknownKeyInThePlanesFileIsRejected) {
   bad.planes = edited_copy(f.planes, "planes_unknown_key", [](nlohmann::json& j) { j["planes"][2]["colour"] = "red"; });
   const std::string out = fresh_out("planes_unknown_key");
   const CliResult r = fiber_assign(standard_args(bad, out), "planes_unknown_key");
-  expect_one_line_error(r, "unknown field 'planes[2].colour'");
+  expect_one_line_error(r, "field 'planes[2].colour' = \"red\": unknown key");
   EXPECT_TRUE(nothing_written(out));
 }
 
@@ -240,7 +240,7 @@ TEST(Cli, UnknownParameterIsRejected) {
   const CliResult r = fiber_assign("--mesh " + f.mesh + " --planes " + f.planes + " --params " + params +
                                        " --guide-curves " + f.guide_curves + " --out " + out,
                                    "params_typo");
-  expect_one_line_error(r, "unknown field 'activation.band_halfwidth'");
+  expect_one_line_error(r, "field 'activation.band_halfwidth' = 0.002: unknown key; allowed here: band_half_width, layers, section_margin");
   EXPECT_TRUE(nothing_written(out));
 }
 

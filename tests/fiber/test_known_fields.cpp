@@ -24,7 +24,7 @@ double fiber_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 struct FiberRun {
   geom::TetMesh mesh;
-  PlanesFile planes;
+  geom::PlanesFile planes;
   FiberParams params;
   GuideCurvesFile curves;
   FiberField field;
@@ -33,7 +33,7 @@ struct FiberRun {
 FiberRun run_library(const MeshFiles& files) {
   FiberRun r;
   r.mesh = geom::read_msh(files.mesh);
-  r.planes = read_planes_file(files.planes);
+  r.planes = geom::read_planes_file(files.planes);
   r.params = read_fiber_params(default_params());
   r.curves = read_guide_curves_file(files.guide_curves);
   FiberInputs in{&r.mesh, &r.planes, &r.params, &r.curves, files.mesh, files.planes, default_params()};
@@ -179,7 +179,7 @@ TEST(GuideCurve, SplineThroughHelixPointsHasEqualSpacingAndTheHelixTangent) {
   const TubeShape shape;
   const MeshFiles files = tube_files(work_dir(), shape);
   const geom::TetMesh mesh = geom::read_msh(files.mesh);
-  const PlanesFile planes = read_planes_file(files.planes);
+  const geom::PlanesFile planes = geom::read_planes_file(files.planes);
   const geom::Triangles outer = surface_triangles(mesh, {"outer"}, files.mesh, "test");
   const SurfaceLocator surface(mesh.nodes, outer);
   const SurfaceRayCaster rays(mesh.nodes, outer);

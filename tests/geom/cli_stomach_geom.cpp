@@ -191,11 +191,11 @@ TEST(StomachGeomToolErrors, BadParametersGiveOneLineErrorAndNoOutput) {
   const fs::path out = fs::temp_directory_path() / "gisim_stomach_geom_bad";
   fs::remove_all(out);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--set stomach.cm_thickness=-0.001", "stomach.cm_thickness = -0.001 is out of range"},
+      {"--set stomach.cm_thickness=-0.001", "field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"},
       {"--set stomach.target_volume=0.003", "stomach.target_volume = 0.003 m^3 is impossible"},
-      {"--set stomach.sections[1].semi_major=1", "override"},
-      {"--set stomach.fundus_cap_depth=0.3", "stomach.fundus_cap_depth = 0.3 is out of range"},
-      {"--params /nonexistent.json", "/nonexistent.json: cannot open file"},
+      {"--set stomach.sections[1].semi_major=1", "field 'stomach.sections[1]' = (missing): is not an object in the file"},
+      {"--set stomach.fundus_cap_depth=0.3", "field 'stomach.fundus_cap_depth' = 0.3: allowed [0.001, 0.2] m"},
+      {"--params /nonexistent.json", "/nonexistent.json: cannot open the file"},
       {"--model liver", "model"},
       // Sections wider than the radius of curvature of a tight bend fold over each other.
       {"--set 'stomach.centerline_xz=[[0,0],[0.03,-0.03],[0.06,0]]'", "self-intersect"},

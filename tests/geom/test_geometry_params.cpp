@@ -39,26 +39,26 @@ TEST(GeometryParams, DefaultsAreValid) {
 }
 
 TEST(GeometryParams, NegativeThicknessNamesFieldValueAndRange) {
-  expect_error({"stomach.cm_thickness=-0.001"}, {"stomach.json", "stomach.cm_thickness", "-0.001", "allowed [0.0001, 0.02] m"});
+  expect_error({"stomach.cm_thickness=-0.001"}, {"stomach.json: field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"});
 }
 
 TEST(GeometryParams, SectionCountAndPylorusIndexAreChecked) {
   expect_error({"stomach.sections=" + std::string(R"([{"position":0,"semi_major":0.03,"semi_minor":0.03}])")},
-               {"stomach.sections", "has 1 entries; allowed 14..14"});
+               {"field 'stomach.sections' = [{", "must be an array of 14 entries"});
   const std::string m = error_of({"stomach.pylorus_plane=15"});
-  EXPECT_NE(m.find("stomach.pylorus_plane = 15 is out of range: allowed 1..14"), std::string::npos) << m;
+  EXPECT_NE(m.find("field 'stomach.pylorus_plane' = 15: must be an integer in [1, 14]"), std::string::npos) << m;
 }
 
 TEST(GeometryParams, UnknownKeyIsAnError) {
-  expect_error({"stomach.cm_thicknes=0.003"}, {"stomach.cm_thicknes", "not a known parameter"});
-  expect_error({"mesh.sise=0.003"}, {"mesh.sise", "not a known parameter"});
+  expect_error({"stomach.cm_thicknes=0.003"}, {"field 'stomach.cm_thicknes' = 0.003: unknown key; allowed here: centerline_xz, cm_thickness"});
+  expect_error({"mesh.sise=0.003"}, {"field 'mesh.sise' = 0.003: unknown key"});
 }
 
 TEST(GeometryParams, WrongTypesAndChoicesAreErrors) {
-  expect_error({"mesh.size=\"fine\""}, {"mesh.size", "not a number"});
-  expect_error({"mesh.algorithm=netgen"}, {"mesh.algorithm", "netgen", "delaunay, hxt"});
-  expect_error({"esophagus.les_offset=0.09"}, {"esophagus.les_offset", "runs past the tube length"});
-  expect_error({"nosuch.size=1"}, {"override", "nosuch"});
+  expect_error({"mesh.size=\"fine\""}, {"field 'mesh.size' = \"fine\": must be a number"});
+  expect_error({"mesh.algorithm=netgen"}, {"field 'mesh.algorithm' = \"netgen\": must be one of: delaunay, hxt"});
+  expect_error({"esophagus.les_offset=0.09"}, {"field 'esophagus.les_offset'", "runs past the tube length"});
+  expect_error({"nosuch.size=1"}, {"field 'nosuch' = (missing): is not an object", "--set 'nosuch.size=1'"});
 }
 
 TEST(GeometryParams, SectionErrorsNameTheSection) {
@@ -80,9 +80,9 @@ TEST(GeometryParams, SectionErrorsNameTheSection) {
     return std::string();
   };
   const std::string wide = error_with("semi_minor", 3, 0.06);
-  EXPECT_NE(wide.find("bad.json: stomach.sections[3].semi_minor"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("bad.json: field 'stomach.sections[3].semi_minor' = 0.06: "), std::string::npos) << wide;
   EXPECT_NE(wide.find("exceeds semi_major"), std::string::npos) << wide;
   const std::string order = error_with("position", 5, 0.1);
-  EXPECT_NE(order.find("stomach.sections[5].position = 0.1"), std::string::npos) << order;
+  EXPECT_NE(order.find("field 'stomach.sections[5].position' = 0.1: "), std::string::npos) << order;
   std::filesystem::remove_all(dir);
 }

@@ -87,7 +87,10 @@ TEST(Activation, RampAndElementRestLengths) {
 }
 
 TEST(Activation, RejectsBadTables) {
-  auto parse = [](const char* text) { return ActivationSchedule::from_json(nlohmann::json::parse(text), "a.json"); };
+  auto parse = [](const char* text) {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    return ActivationSchedule::from_json(core::JsonReader(j, "a.json"));
+  };
   EXPECT_NO_THROW(parse(R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive"}]})"));
   const char* bad[] = {
       R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive", "r_max": 0.1}]})",

@@ -200,6 +200,8 @@ std::string write_fiber_vtu(const test::Tube& t, const std::string& name,
   fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
   fields.ints.emplace_back("activation_plane", t.s.activation_plane);
   fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
+  fields.reals.emplace_back("plane_distance", Eigen::MatrixXd::Zero(t.s.fiber.rows(), 1));
+  fields.reals.emplace_back("arc_length", Eigen::MatrixXd::Zero(t.s.fiber.rows(), 1));
   edit(fields);
   const auto dir = std::filesystem::temp_directory_path() / "gisim_structure_test";
   std::filesystem::create_directories(dir);
@@ -215,7 +217,7 @@ void expect_error(const std::string& path, const std::string& field) {
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(path), std::string::npos) << what;
-    EXPECT_NE(what.find("'" + field + "'"), std::string::npos) << what;
+    EXPECT_NE(what.find("field '" + field), std::string::npos) << what;
   }
 }
 
@@ -239,15 +241,19 @@ TEST(StructureMesh, ReadsTheFiberVtuAndRejectsBadFields) {
 }
 
 TEST(MaterialTable, ParsesLayersAndRejectsUnknownKeys) {
-  const auto table = parse_material_table(nlohmann::json::parse(R"({"default": {"bulk_modulus": 1e5},
-      "layers": {"LM": {"fiber_modulus": 2000, "fiber_tension_only": true}}})"), "m.json");
+  auto parse = [](const char* text) {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    return parse_material_table(core::JsonReader(j, "m.json"));
+  };
+  const auto table = parse(R"({"default": {"bulk_modulus": 1e5},
+      "layers": {"LM": {"fiber_modulus": 2000, "fiber_tension_only": true}}})");
   EXPECT_DOUBLE_EQ(table.of("CM").matrix_modulus, 400);
   EXPECT_DOUBLE_EQ(table.of("CM").bulk_modulus, 1e5);
   EXPECT_DOUBLE_EQ(table.of("LM").fiber_modulus, 2000);
   EXPECT_DOUBLE_EQ(table.of("LM").bulk_modulus, 1e5);
   EXPECT_TRUE(table.of("LM").fiber_tension_only);
-  EXPECT_THROW(parse_material_table(nlohmann::json::parse(R"({"layers": {"CM": {"C": 1}}})"), "m.json"), std::runtime_error);
-  EXPECT_THROW(parse_material_table(nlohmann::json::parse(R"({"default": {"matrix_modulus": -1}})"), "m.json"), std::runtime_error);
+  EXPECT_THROW(parse(R"({"layers": {"CM": {"C": 1}}})"), core::InputError);
+  EXPECT_THROW(parse(R"({"default": {"matrix_modulus": -1}})"), core::InputError);
   const auto shipped = load_material_table(std::string(GISIM_DATA_DIR) + "/materials.json");
   EXPECT_DOUBLE_EQ(shipped.of("CM").matrix_modulus, 400);
   EXPECT_DOUBLE_EQ(shipped.of("LM").fiber_modulus, 4000);

@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "../support.hpp"
 #include "libsolver/monitor/cavity_monitor.hpp"
@@ -63,7 +61,7 @@ TEST(CavityMonitor, CappedTubeVolumeAndCapFluxMatchTheClosedForm) {
 TEST(SectionMonitor, LumenAreaAndAxialVelocityOfATube) {
   TubeInBox s;
   CavityMonitor cavity(s.tube.s.mesh, {"CM"}, s.p.grid.h, "tube");
-  SectionPlaneSpec plane;
+  geom::SectionPlane plane;
   plane.index = 7;
   plane.origin = Eigen::Vector3d(0, 0, 0.0101);  // between two node rings, inside an element row
   plane.normal = Eigen::Vector3d::UnitZ();
@@ -93,30 +91,9 @@ TEST(SectionMonitor, LumenAreaAndAxialVelocityOfATube) {
   EXPECT_LT(m[0].axial_min, 0.3 * U);
 
   // A plane beyond the tube's open end cuts no wall: it is left out.
-  SectionPlaneSpec beyond = plane;
+  geom::SectionPlane beyond = plane;
   beyond.origin.z() = s.tube.L + 1e-6;
   SectionMonitor outside({beyond, plane}, cavity.wall(), s.tube.s.mesh.nodes, s.p.grid.h);
   ASSERT_EQ(outside.planes().size(), 1u);
   EXPECT_EQ(outside.planes()[0].index, 7);
-}
-
-TEST(SectionPlanes, ReadsPlanesJsonAndRejectsBadEntries) {
-  const auto dir = std::filesystem::temp_directory_path() / "gisim_monitor_test";
-  std::filesystem::create_directories(dir);
-  const std::string good = (dir / "planes.json").string(), bad = (dir / "bad.json").string();
-  std::ofstream(good) << R"({"planes": [{"index": 3, "origin": [0, 0, 1], "normal": [0, 0, 2], "major_axis": [1, 0, 0],
-    "minor_axis": [0, 1, 0], "semi_major": 0.04, "semi_minor": 0.03}]})";
-  const auto planes = read_section_planes(good);
-  ASSERT_EQ(planes.size(), 1u);
-  EXPECT_EQ(planes[0].index, 3);
-  EXPECT_DOUBLE_EQ(planes[0].normal.z(), 1.0);  // normalised
-  std::ofstream(bad) << R"({"planes": [{"index": 3, "origin": [0, 0, 1], "normal": [0, 0, 1], "major_axis": [1, 0, 0],
-    "minor_axis": [0, 1, 0], "semi_major": -0.04, "semi_minor": 0.03}]})";
-  try {
-    read_section_planes(bad);
-    ADD_FAILURE() << "negative semi-axis accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("semi_major"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
-  }
 }

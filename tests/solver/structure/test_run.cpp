@@ -13,7 +13,8 @@
 
 #include "../support.hpp"
 #include "libsolver/case/case.hpp"
-#include "libgeom/io/vtu_io.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libsolver/run/simulation.hpp"
 #include "tube_mesh.hpp"
 
@@ -25,7 +26,7 @@ namespace {
 
 const fs::path kDir = fs::temp_directory_path() / "gisim_structure_run_test";
 
-// Writes the tube (plane 4 on the band 7 < z < 13 mm), its section plane and schedule, and
+// Writes the tube (plane 4 on the band 7 < z < 13 mm), its section planes and schedule, and
 // returns the case.
 nlohmann::json write_tube_case() {
   fs::remove_all(kDir);
@@ -33,14 +34,34 @@ nlohmann::json write_tube_case() {
   test::Tube t = test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
   const geom::Points3 c = test::centroids(t.s.mesh);
   for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
-  geom::CellFields fields;
-  fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
-  fields.ints.emplace_back("activation_plane", t.s.activation_plane);
-  fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
-  geom::write_vtu((kDir / "tube.vtu").string(), t.s.mesh, fields);
-  std::ofstream(kDir / "planes.json") << R"({"planes": [
-    {"index": 1, "origin": [0, 0, 0.0015], "normal": [0, 0, 1], "major_axis": [1, 0, 0], "minor_axis": [0, 1, 0], "semi_major": 0.005, "semi_minor": 0.005},
-    {"index": 4, "origin": [0, 0, 0.0101], "normal": [0, 0, 1], "major_axis": [1, 0, 0], "minor_axis": [0, 1, 0], "semi_major": 0.005, "semi_minor": 0.005}]})";
+  const Eigen::Index m = t.s.mesh.tets.rows();
+  fiber::write_fiber_mesh((kDir / "tube.vtu").string(),
+                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
+                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  // Section planes 1..4 normal to the tube's axis; plane 4 lies in the band, plane 1 5.5 mm away.
+  geom::PlanesFile planes;
+  planes.model = "stomach";
+  const int samples = 21;
+  planes.centerline.length = t.L;
+  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
+  planes.centerline.points = geom::Points3::Zero(samples, 3);
+  planes.centerline.points.col(2) = planes.centerline.s;
+  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
+  planes.centerline.tangents.col(2).setOnes();
+  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
+  for (int k = 0; k < 4; ++k) {
+    geom::SectionPlane p;
+    p.index = k + 1;
+    p.name = "plane_" + std::to_string(k + 1);
+    p.origin = Eigen::Vector3d(0, 0, z[k]);
+    p.normal = Eigen::Vector3d::UnitZ();
+    p.major_axis = Eigen::Vector3d::UnitX();
+    p.minor_axis = Eigen::Vector3d::UnitY();
+    p.semi_major = p.semi_minor = t.A;
+    p.arc_length = z[k];
+    planes.planes.push_back(p);
+  }
+  geom::write_planes_file((kDir / "planes.json").string(), planes);
   std::ofstream(kDir / "activation.json") << R"({"format": "gisim-activation", "version": 1, "planes": [
     {"plane": 4, "law": "ramp", "times": [0.0, 0.02], "lambda": [1.0, 0.7]}]})";
   return nlohmann::json::parse(R"({

@@ -1,0 +1,243 @@
+#include "libgeom/io/planes_file.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "libgeom/core/atomic_file.hpp"
+#include "libgeom/core/json_reader.hpp"
+
+namespace gisim::geom {
+
+namespace {
+
+using core::JsonReader;
+using nlohmann::json;
+
+json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+json rows_json(const Points3& p) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < p.rows(); ++i) out.push_back(vec(p.row(i).transpose()));
+  return out;
+}
+
+std::string vec_str(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << "[" << v(0) << ", " << v(1) << ", " << v(2) << "]";
+  return s.str();
+}
+
+Centerline read_centerline(JsonReader r) {
+  Centerline c;
+  c.length = r.number("length", core::positive("m"));
+  std::vector<JsonReader> samples = r.objects("samples", 2);
+  const auto p = static_cast<Eigen::Index>(samples.size());
+  c.s.resize(p);
+  c.points.resize(p, 3);
+  c.tangents.resize(p, 3);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    JsonReader& si = samples[static_cast<std::size_t>(i)];
+    c.s(i) = si.number("s", core::between(0, c.length * (1.0 + 1e-6), "m (0..centerline.length)"));
+    if (i > 0 && !(c.s(i) > c.s(i - 1))) si.fail("s", "arc lengths must increase strictly along the samples");
+    c.points.row(i) = si.vector3("point").transpose();
+    c.tangents.row(i) = si.unit_vector("tangent").transpose();
+    si.finish();
+  }
+  r.finish();
+  return c;
+}
+
+// Centerline point and tangent at arc length s, linear between samples.
+void centerline_at(const Centerline& c, double s, Eigen::Vector3d& point, Eigen::Vector3d& tangent) {
+  Eigen::Index i = 0;
+  while (i + 2 < c.s.size() && c.s(i + 1) < s) ++i;
+  const double t = std::clamp((s - c.s(i)) / (c.s(i + 1) - c.s(i)), 0.0, 1.0);
+  point = (1 - t) * c.points.row(i).transpose() + t * c.points.row(i + 1).transpose();
+  tangent = ((1 - t) * c.tangents.row(i) + t * c.tangents.row(i + 1)).transpose().normalized();
+}
+
+SectionPlane read_plane(JsonReader r, const Centerline& c, int expected_index) {
+  SectionPlane p;
+  p.index = int(r.integer("index", expected_index, expected_index));
+  p.name = r.text("name");
+  p.origin = r.vector3("origin");
+  p.normal = r.unit_vector("normal");
+  p.major_axis = r.unit_vector("major_axis");
+  p.minor_axis = r.unit_vector("minor_axis");
+  p.semi_major = r.number("semi_major", core::positive("m"));
+  p.semi_minor = r.number("semi_minor", core::positive("m"));
+  p.arc_length = r.number("arc_length", core::between(0, c.length * (1.0 + 1e-6), "m (0..centerline.length)"));
+  r.finish();
+  if (std::abs(p.major_axis.dot(p.normal)) > 1e-3) r.fail("major_axis", "must be perpendicular to normal (|dot| <= 1e-3)");
+  if ((p.minor_axis - p.normal.cross(p.major_axis)).norm() > 1e-3)
+    r.fail("minor_axis", "must equal normal x major_axis = " + vec_str(p.normal.cross(p.major_axis)) + " within 1e-3");
+  Eigen::Vector3d point, tangent;
+  centerline_at(c, p.arc_length, point, tangent);
+  if ((point - p.origin).norm() > 0.01 * c.length)
+    r.fail("origin", "must lie within 1% of the centerline length of the centerline point " + vec_str(point) +
+                         " at arc_length");
+  if (p.normal.dot(tangent) < std::cos(10.0 * M_PI / 180.0))
+    r.fail("normal", "must be within 10 degrees of the centerline tangent " + vec_str(tangent) + " at arc_length");
+  return p;
+}
+
+EsophagusAxis read_esophagus(JsonReader r) {
+  EsophagusAxis e;
+  e.origin = r.vector3("axis_origin");
+  e.direction = r.unit_vector("axis_direction");
+  e.length = r.number("length", core::positive("m"));
+  JsonReader les = r.object("les");
+  e.les_begin = les.number("begin", core::between(0, e.length, "m (0..esophagus.length)"));
+  e.les_end = les.number("end", core::between(e.les_begin, e.length, "m (les.begin..esophagus.length)"));
+  if (!(e.les_end > e.les_begin)) les.fail("end", "must exceed les.begin");
+  les.finish();
+  r.finish();
+  return e;
+}
+
+Points3 read_curve(JsonReader& r, const std::string& key) {
+  const auto rows = r.rows(key, 2, SIZE_MAX, 3);
+  Points3 p(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) p.row(static_cast<Eigen::Index>(i)) << rows[i][0], rows[i][1], rows[i][2];
+  return p;
+}
+
+}  // namespace
+
+PlanesFile make_planes_file(const StomachLayout& layout, const GeometryParams& params, ModelKind kind) {
+  PlanesFile f;
+  f.model = to_string(kind);
+  const double L = layout.total_length();
+  const int n = std::max(200, static_cast<int>(std::ceil(L / 0.001)));
+  f.centerline.length = L;
+  f.centerline.s.resize(n + 1);
+  f.centerline.points.resize(n + 1, 3);
+  f.centerline.tangents.resize(n + 1, 3);
+  for (int i = 0; i <= n; ++i) {
+    const double s = L * i / n;
+    f.centerline.s(i) = s;
+    f.centerline.points.row(i) = layout.center(s).transpose();
+    f.centerline.tangents.row(i) = layout.tangent(s).transpose();
+  }
+  f.planes = layout.planes();
+  // The curvature curves, sampled like the centerline from plane 1 to the last plane.
+  const double s1 = layout.plane(1).arc_length;
+  f.lesser_curve.resize(n + 1, 3);
+  f.greater_curve.resize(n + 1, 3);
+  for (int i = 0; i <= n; ++i) {
+    const double s = s1 + (L - s1) * i / n;
+    f.lesser_curve.row(i) = layout.lesser_point(s).transpose();
+    f.greater_curve.row(i) = layout.greater_point(s).transpose();
+  }
+  f.cardia = layout.dome_point(params.esophagus.junction_angle);
+  if (kind != ModelKind::stomach) {
+    const EsophagusFrame frame = esophagus_frame(layout, params.esophagus);
+    f.esophagus = EsophagusAxis{frame.origin, frame.direction, params.esophagus.length, params.esophagus.les_offset,
+                                params.esophagus.les_offset + params.esophagus.les_length};
+  }
+  return f;
+}
+
+json to_json(const PlanesFile& f) {
+  json j;
+  j["format"] = "gisim-planes";
+  j["version"] = 1;
+  j["units"] = "m";
+  j["model"] = f.model;
+  json samples = json::array();
+  for (Eigen::Index i = 0; i < f.centerline.s.size(); ++i)
+    samples.push_back({{"s", f.centerline.s(i)},
+                       {"point", vec(f.centerline.points.row(i).transpose())},
+                       {"tangent", vec(f.centerline.tangents.row(i).transpose())}});
+  j["centerline"] = {{"length", f.centerline.length}, {"samples", samples}};
+  json planes = json::array();
+  for (const auto& p : f.planes)
+    planes.push_back({{"index", p.index},
+                      {"name", p.name},
+                      {"origin", vec(p.origin)},
+                      {"normal", vec(p.normal)},
+                      {"major_axis", vec(p.major_axis)},
+                      {"minor_axis", vec(p.minor_axis)},
+                      {"semi_major", p.semi_major},
+                      {"semi_minor", p.semi_minor},
+                      {"arc_length", p.arc_length}});
+  j["planes"] = planes;
+  if (f.lesser_curve.rows() > 0 || f.greater_curve.rows() > 0) {
+    j["guide_curves"] = json::object();
+    if (f.lesser_curve.rows() > 0) j["guide_curves"]["lesser"] = rows_json(f.lesser_curve);
+    if (f.greater_curve.rows() > 0) j["guide_curves"]["greater"] = rows_json(f.greater_curve);
+  }
+  if (f.cardia) j["cardia"] = vec(*f.cardia);
+  if (f.esophagus)
+    j["esophagus"] = {{"axis_origin", vec(f.esophagus->origin)},
+                      {"axis_direction", vec(f.esophagus->direction)},
+                      {"length", f.esophagus->length},
+                      {"les", {{"begin", f.esophagus->les_begin}, {"end", f.esophagus->les_end}}}};
+  return j;
+}
+
+void write_planes_file(const std::string& path, const PlanesFile& planes) {
+  const json j = to_json(planes);
+  core::write_atomically(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+}
+
+PlanesFile read_planes_file(const std::string& path) {
+  const json j = core::load_json(path);
+  JsonReader r(j, path);
+  r.choice("format", {"gisim-planes"});
+  r.integer("version", 1, 1);
+  r.choice("units", {"m"});
+  PlanesFile f;
+  f.model = r.choice("model", {"stomach", "esophagus", "combined"});
+  f.centerline = read_centerline(r.object("centerline"));
+  std::vector<JsonReader> planes = r.objects("planes", 1);
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    f.planes.push_back(read_plane(planes[k], f.centerline, static_cast<int>(k) + 1));
+    if (k > 0 && !(f.planes[k].arc_length > f.planes[k - 1].arc_length))
+      planes[k].fail("arc_length", "must be greater than the arc_length of the previous plane");
+  }
+  if (r.has("cardia")) f.cardia = r.vector3("cardia");
+  if (r.has("guide_curves")) {
+    JsonReader curves = r.object("guide_curves");
+    if (curves.has("lesser")) f.lesser_curve = read_curve(curves, "lesser");
+    if (curves.has("greater")) f.greater_curve = read_curve(curves, "greater");
+    curves.finish();
+  }
+  if (f.model != "stomach") {
+    f.esophagus = read_esophagus(r.object("esophagus"));
+  } else if (r.has("esophagus")) {
+    r.fail("esophagus", "allowed only when model is \"esophagus\" or \"combined\"");
+  }
+  r.finish();
+  return f;
+}
+
+void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, const std::string& planes_path,
+                             const std::string& mesh_path) {
+  bool mesh_has_esophagus = false;
+  for (const auto& name : mesh.region_names)
+    if (name.rfind("esophagus", 0) == 0 || name == "LES") mesh_has_esophagus = true;
+  if (mesh_has_esophagus && planes.model == "stomach")
+    throw core::InputError(core::field_message(planes_path, "model", planes.model,
+                                               "the mesh " + mesh_path + " has esophagus layers; allowed: combined, esophagus"));
+
+  const Eigen::Vector3d lo = mesh.nodes.colwise().minCoeff().transpose();
+  const Eigen::Vector3d hi = mesh.nodes.colwise().maxCoeff().transpose();
+  const double margin = 0.1 * (hi - lo).norm();
+  auto inside = [&](const Eigen::Vector3d& p) {
+    return (p.array() >= lo.array() - margin).all() && (p.array() <= hi.array() + margin).all();
+  };
+  const std::string box = "must lie inside the mesh bounding box " + vec_str(lo) + ".." + vec_str(hi) + " of " + mesh_path +
+                          " (+10% of its diagonal)";
+  for (const auto& p : planes.planes)
+    if (!inside(p.origin))
+      throw core::InputError(core::field_message(planes_path, "planes[" + std::to_string(p.index - 1) + "].origin", vec(p.origin), box));
+  for (Eigen::Index i = 0; i < planes.centerline.points.rows(); ++i)
+    if (!inside(planes.centerline.points.row(i).transpose()))
+      throw core::InputError(core::field_message(planes_path, "centerline.samples[" + std::to_string(i) + "].point",
+                                                 vec(planes.centerline.points.row(i).transpose()), box));
+}
+
+}  // namespace gisim::geom
