@@ -24,3 +24,10 @@ target_compile_definitions(test_geom_cli PRIVATE
 add_dependencies(test_geom_cli stomach-geom)
 gtest_discover_tests(test_geom_cli DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED geom_cli_outputs)
+
+# stomach-geom on a table of bad parameter files: the one-line error contract.
+add_executable(test_geom_bad_inputs cli_bad_inputs.cpp)
+target_link_libraries(test_geom_bad_inputs PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_geom_bad_inputs PRIVATE GISIM_TOOLS_DIR="${GISIM_TOOLS_DIR}" GISIM_DATA_DIR="${GISIM_DATA_DIR}")
+add_dependencies(test_geom_bad_inputs stomach-geom)
+gtest_discover_tests(test_geom_bad_inputs DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,256 @@
+// gisim check on a table of bad inputs, one row per kind of mistake, in the case file, its
+// structure block, the material and activation files it names and the fiber mesh it reads:
+// each gives exit status 1 and the one-line "FILE: field 'a.b' = VALUE: allowed" message.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
+#include <nlohmann/json.hpp>
+
+#include "../bad_inputs.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/vtu_io.hpp"
+#include "structure/tube_mesh.hpp"
+
+using namespace gisim;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kGisim = std::string(GISIM_TOOLS_DIR) + "/gisim";
+
+struct Files {
+  fs::path dir;
+  std::string mesh, materials, activation;
+};
+
+// A tube fiber mesh and valid material and activation files in a fresh folder.
+Files write_files() {
+  Files f;
+  f.dir = fs::temp_directory_path() / ("gisim_bad_inputs_" + std::to_string(::getpid()));
+  fs::remove_all(f.dir);
+  fs::create_directories(f.dir);
+  const solver::test::Tube t = solver::test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
+  const Eigen::Index m = t.s.mesh.tets.rows();
+  f.mesh = (f.dir / "tube.vtu").string();
+  fiber::write_fiber_mesh(f.mesh, fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
+                                                    Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  f.materials = (f.dir / "materials.json").string();
+  std::ofstream(f.materials) << R"({"default": {"matrix_modulus": 400}, "layers": {"CM": {"fiber_modulus": 4000}}})";
+  f.activation = (f.dir / "activation.json").string();
+  std::ofstream(f.activation) << R"({"format": "gisim-activation", "version": 1, "planes": [
+    {"plane": 4, "law": "gaussian", "t_a": 0.0, "t_b": 0.5, "r_max": 0.2}]})";
+  return f;
+}
+
+// A small valid case with a structure block; the grid is sized around the tube, so the fiber
+// mesh is read by gisim check.
+json good_case() {
+  return json::parse(R"({
+    "grid": {"spacing": 0.002, "margin": 0.006},
+    "fluids": {"inside": {"density": 1000, "viscosity": 0.01}, "outside": {"density": 1000, "viscosity": 0.01}},
+    "initial": {"shape": {"type": "half_space", "point": [0, 0, 1], "normal": [0, 0, 1]}},
+    "time": {"end": 0.04},
+    "structure": {"mesh": "tube.vtu", "materials": "materials.json", "activation": "activation.json"}
+  })");
+}
+
+struct Row {
+  std::string name;
+  std::function<std::string(const Files&)> write;  ///< writes the bad input, returns the case path
+  std::string file;     ///< the file the message names, relative to the folder ("" : the case)
+  std::string path;     ///< the field path ("" : a file-level error)
+  std::string allowed;  ///< part of what the message says is allowed (file-level: a regex of it)
+};
+
+std::string write_case(const Files& f, const json& j, const std::string& name = "case.json") {
+  const std::string p = (f.dir / name).string();
+  std::ofstream(p) << j.dump(1);
+  return p;
+}
+
+std::string write_text(const Files& f, const std::string& name, const std::string& text) {
+  const std::string p = (f.dir / name).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+json edited(const std::function<void(json&)>& edit) {
+  json j = good_case();
+  edit(j);
+  return j;
+}
+
+// A half-space nested in `levels` unions.
+json nested_union(int levels) {
+  json s = good_case()["initial"]["shape"];
+  for (int i = 0; i < levels; ++i) s = {{"type", "union"}, {"of", json::array({s})}};
+  return s;
+}
+
+std::string union_path(int levels) {
+  std::string p = "initial.shape";
+  for (int i = 0; i < levels; ++i) p += ".of[0]";
+  return p + ".of";
+}
+
+}  // namespace
+
+TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
+  const Files f = write_files();
+  {
+    const test::ToolRun ok = test::run_tool(kGisim + " check " + write_case(f, good_case()), (f.dir / "stderr").string());
+    ASSERT_EQ(ok.status, 0) << ok.err;
+  }
+  const std::vector<Row> rows = {
+      {"unknown key", [](const Files& f) { return write_case(f, edited([](json& j) { j["colour"] = "red"; })); }, "", "colour",
+       "unknown key; allowed here: "},
+      {"wrong type", [](const Files& f) { return write_case(f, edited([](json& j) { j["time"]["end"] = "long"; })); }, "",
+       "time.end", "must be a number in (0, 1e+09] s"},
+      {"out of range", [](const Files& f) { return write_case(f, edited([](json& j) { j["time"]["cfl"] = 2; })); }, "",
+       "time.cfl", "allowed (0, 1]"},
+      {"missing required",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["fluids"]["inside"].erase("density"); })); }, "",
+       "fluids.inside.density", "required: a number in (0, 100000] kg/m^3"},
+      {"duplicate key",
+       [](const Files& f) { return write_text(f, "case.json", test::with_leading_member(good_case().dump(), R"("time": {"end": 1})")); },
+       "", "time", "repeats a key of this object"},
+      {"1e400", [](const Files& f) { return write_text(f, "case.json", test::with_leading_member(good_case().dump(), R"("limits": {"max_velocity": 1e400})")); },
+       "", "limits.max_velocity", "within the range of a double"},
+      {"nested union depth",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["initial"]["shape"] = nested_union(40); })); }, "",
+       union_path(32), "at most 32 levels deep"},
+      {"zero normal",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["initial"]["shape"]["normal"] = {0, 0, 0}; })); }, "",
+       "initial.shape.normal", "must be a non-zero direction"},
+      {"inf in a vector",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["gravity"] = {0, 0, 1e300}; })); }, "", "gravity",
+       "in [-1e+06, 1e+06] m/s^2"},
+      {"structure: unknown coupling kernel",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["structure"]["coupling"] = {{"kernel", "IB_5"}}; })); },
+       "", "structure.coupling.kernel", "one of: IB_4, IB_3, BSPLINE_3"},
+      {"structure: cfl out of range",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["structure"]["cfl"] = 0; })); }, "",
+       "structure.cfl", "allowed (0, 1]"},
+      {"structure: mesh file missing",
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["structure"]["mesh"] = "nope.vtu"; })); }, "",
+       "structure.mesh", "no such file"},
+      {"structure: inline material out of range",
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) { j["structure"]["materials"] = {{"layers", {{"CM", {{"matrix_modulus", -1}}}}}}; }));
+       },
+       "", "structure.materials.layers.CM.matrix_modulus", "allowed [1e-06, 1e+12] Pa"},
+      {"materials file: unknown key",
+       [](const Files& f) {
+         write_text(f, "materials.json", R"({"default": {"C": 400}})");
+         return write_case(f, good_case());
+       },
+       "materials.json", "default.C", "unknown key; allowed here: bulk_modulus, fiber_modulus, fiber_tension_only, matrix_modulus"},
+      {"materials file: wrong type",
+       [](const Files& f) {
+         write_text(f, "materials.json", R"({"layers": {"CM": {"fiber_tension_only": "yes"}}})");
+         return write_case(f, good_case());
+       },
+       "materials.json", "layers.CM.fiber_tension_only", "must be true or false"},
+      {"materials file: 1e400",
+       [](const Files& f) {
+         write_text(f, "materials.json", R"({"default": {"bulk_modulus": 1e400}})");
+         return write_case(f, good_case());
+       },
+       "materials.json", "default.bulk_modulus", "within the range of a double"},
+      {"activation file: plane out of range",
+       [](const Files& f) {
+         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 99, "law": "inactive"}]})");
+         return write_case(f, good_case());
+       },
+       "activation.json", "planes[0].plane", "must be an integer in [1, 64]"},
+      {"activation file: plane listed twice",
+       [](const Files& f) {
+         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive"}, {"plane": 2, "law": "inactive"}]})");
+         return write_case(f, good_case());
+       },
+       "activation.json", "planes[1].plane", "is listed twice"},
+      {"activation file: missing law",
+       [](const Files& f) {
+         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 2}]})");
+         return write_case(f, good_case());
+       },
+       "activation.json", "planes[0].law", "required: one of: inactive, gaussian, hold, ramp"},
+      {"activation file: duplicate key",
+       [](const Files& f) {
+         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive", "plane": 3}]})");
+         return write_case(f, good_case());
+       },
+       "activation.json", "planes[0].plane", "repeats a key"},
+      {"fiber mesh: bad fiber kind",
+       [](const Files& f) {
+         solver::test::Tube t = solver::test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
+         t.s.fiber_kind(3) = 5;
+         geom::CellFields fields;
+         fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
+         fields.ints.emplace_back("activation_plane", t.s.activation_plane);
+         fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
+         fields.reals.emplace_back("plane_distance", Eigen::MatrixXd::Zero(t.s.fiber.rows(), 1));
+         fields.reals.emplace_back("arc_length", Eigen::MatrixXd::Zero(t.s.fiber.rows(), 1));
+         geom::write_vtu((f.dir / "tube.vtu").string(), t.s.mesh, fields);
+         return write_case(f, good_case());
+       },
+       "tube.vtu", "fiber_kind[3]", "must be 0 (none), 1 (circular) or 2 (longitudinal)"},
+      {"fiber mesh: missing field",
+       [](const Files& f) {
+         const solver::test::Tube t = solver::test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
+         geom::CellFields fields;
+         fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
+         fields.ints.emplace_back("activation_plane", t.s.activation_plane);
+         fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
+         fields.reals.emplace_back("plane_distance", Eigen::MatrixXd::Zero(t.s.fiber.rows(), 1));
+         geom::write_vtu((f.dir / "tube.vtu").string(), t.s.mesh, fields);
+         return write_case(f, good_case());
+       },
+       "tube.vtu", "arc_length", "required: a real cell array of width 1"},
+  };
+  for (const Row& row : rows) {
+    const Files fresh = write_files();
+    const std::string case_path = row.write(fresh);
+    const test::ToolRun r = test::run_tool(kGisim + " check " + case_path, (fresh.dir / "stderr").string());
+    test::expect_field_error(r, row.name, row.file.empty() ? case_path : (fresh.dir / row.file).string(), row.path, row.allowed);
+  }
+  fs::remove_all(f.dir);
+}
+
+TEST(BadInputs, GisimCheckGivesOneLineFileErrors) {
+  const Files f = write_files();
+  const std::string err = (f.dir / "stderr").string();
+  const std::string folder = (f.dir / "a_folder.json").string();
+  fs::create_directories(folder);
+  test::expect_file_error(test::run_tool(kGisim + " check " + folder, err), "a folder", folder, "is a folder, not a JSON file");
+  const std::string missing = (f.dir / "missing.json").string();
+  test::expect_file_error(test::run_tool(kGisim + " check " + missing, err), "missing", missing, "cannot open the file");
+  const std::string broken = write_text(f, "broken.json", R"({"grid": )");
+  test::expect_file_error(test::run_tool(kGisim + " check " + broken, err), "invalid", broken, "invalid JSON: .+");
+  // The same for a file the case names: a folder given as the materials file.
+  fs::create_directories(f.dir / "materials_folder");
+  const std::string c = write_case(f, edited([](json& j) { j["structure"]["materials"] = "materials_folder"; }));
+  test::expect_file_error(test::run_tool(kGisim + " check " + c, err), "materials folder", (f.dir / "materials_folder").string(),
+                          "is a folder, not a JSON file");
+  fs::remove_all(f.dir);
+}
+
+TEST(BadInputs, HugeNormalComponentsAreADirectionNotAnOverflow) {
+  // |[1e300, 1e300, 0]| overflows a double; the direction is still (1, 1, 0) / sqrt(2).
+  const Files f = write_files();
+  const std::string c = write_case(f, edited([](json& j) { j["initial"]["shape"]["normal"] = {1e300, 1e300, 0}; }));
+  const std::string out = (f.dir / "resolved.json").string();
+  ASSERT_EQ(std::system((kGisim + " check " + c + " > " + out).c_str()), 0);
+  std::ifstream in(out);
+  const json resolved = json::parse(in);
+  const auto n = resolved["initial"]["shape"]["normal"].get<std::vector<double>>();
+  ASSERT_EQ(n.size(), 3u);
+  EXPECT_NEAR(n[0], std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(n[1], std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(n[2], 0.0);
+  fs::remove_all(f.dir);
+}
