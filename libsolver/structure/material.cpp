@@ -122,10 +122,4 @@ Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d&
   return A;
 }
 
-double structure_wave_speed(const LayerMaterial& m, double density, double lambda_min) {
-  if (!(density > 0) || !(lambda_min > 0))
-    throw std::invalid_argument("structure_wave_speed: density and lambda_min must be positive");
-  return std::sqrt((m.bulk_modulus + 2 * m.matrix_modulus + m.fiber_modulus / (lambda_min * lambda_min)) / density);
-}
-
 }  // namespace gisim::solver

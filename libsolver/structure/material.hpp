@@ -19,7 +19,7 @@
 // fiber the extra stiffness is C'/lambda^2.
 //
 // Stable time step: an explicit structure update resolves the fastest elastic wave,
-// c = sqrt((kappa + 2 C + C'/lambda_min^2) / rho), so dt <= h / c (see structure_wave_speed).
+// c = sqrt((kappa + 2 C + C'/lambda_min^2) / rho), so dt <= h / c.
 // kappa therefore trades incompressibility against time step: with the defaults
 // (C = 400 Pa, C' = 4 kPa, kappa = 40 kPa, rho = 1000 kg/m^3, lambda_min = 0.5) c = 7.5 m/s
 // and dt <= 3.3e-4 s at h = 2.5 mm; kappa = 400 kPa would cut dt by about 3.
@@ -88,9 +88,5 @@ Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vec
 /// (row-major flattening of P and F). Requires det F > 0.
 Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
                                                          double lambda, const ElementMaterial& m);
-
-/// Fastest small-strain elastic wave speed [m/s]: sqrt((kappa + 2 C + C'/lambda_min^2) / rho),
-/// rho [kg/m^3], lambda_min the smallest fiber rest length in use.
-double structure_wave_speed(const LayerMaterial& m, double density, double lambda_min);
 
 }  // namespace gisim::solver
