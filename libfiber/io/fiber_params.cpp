@@ -1,7 +1,5 @@
 #include "libfiber/io/fiber_params.hpp"
 
-#include <cmath>
-
 #include "libgeom/core/json_reader.hpp"
 
 namespace gisim::fiber {
@@ -72,8 +70,8 @@ FiberParams read_fiber_params(const std::string& path) {
   required.finish();
 
   JsonReader act = r.object("activation");
-  p.activation.band_half_width = act.number("band_half_width", core::positive("m"));
-  p.activation.section_margin = act.number("section_margin", core::between(0, HUGE_VAL, "m"));
+  p.activation.band_half_width = act.number("band_half_width", core::positive("m", 1));
+  p.activation.section_margin = act.number("section_margin", core::between(0, 1, "m"));
   p.activation.layers = names(act, "layers");
   for (const auto& name : p.activation.layers)
     if (!p.layers.count(name)) act.fail("layers", "layer '" + name + "' has no entry in 'layers'");
@@ -81,9 +79,9 @@ FiberParams read_fiber_params(const std::string& path) {
 
   JsonReader gc = r.object("guide_curves");
   p.guide_curves.surface = gc.text("surface");
-  p.guide_curves.sample_spacing = gc.number("sample_spacing", core::positive("m"));
-  p.guide_curves.max_control_point_offset = gc.number("max_control_point_offset", core::positive("m"));
-  p.guide_curves.max_element_distance = gc.number("max_element_distance", core::positive("m"));
+  p.guide_curves.sample_spacing = gc.number("sample_spacing", core::positive("m", 1));
+  p.guide_curves.max_control_point_offset = gc.number("max_control_point_offset", core::positive("m", 1));
+  p.guide_curves.max_element_distance = gc.number("max_element_distance", core::positive("m", 1));
   gc.finish();
 
   r.finish();

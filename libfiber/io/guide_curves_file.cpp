@@ -28,7 +28,7 @@ GuideCurvesFile read_guide_curves_file(const std::string& path) {
                                                    "needs exactly one of \"plane\", \"arc_fraction\", \"point\""));
       if (pr.has("point")) {
         cp.kind = ControlPointSpec::Kind::point;
-        cp.point = pr.vector3("point");
+        cp.point = pr.vector3("point", core::between(-1e3, 1e3, "m"));
       } else {
         if (pr.has("plane")) {
           cp.kind = ControlPointSpec::Kind::plane;

@@ -15,6 +15,9 @@ namespace {
 using core::JsonReader;
 using nlohmann::json;
 
+// Positions in a planes file [m]: a stomach is a few decimetres across.
+const core::Range kPosition = core::between(-1e3, 1e3, "m");
+
 json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 json rows_json(const Points3& p) {
@@ -31,7 +34,7 @@ std::string vec_str(const Eigen::Vector3d& v) {
 
 Centerline read_centerline(JsonReader r) {
   Centerline c;
-  c.length = r.number("length", core::positive("m"));
+  c.length = r.number("length", core::positive("m", 1e3));
   std::vector<JsonReader> samples = r.objects("samples", 2);
   const auto p = static_cast<Eigen::Index>(samples.size());
   c.s.resize(p);
@@ -41,7 +44,7 @@ Centerline read_centerline(JsonReader r) {
     JsonReader& si = samples[static_cast<std::size_t>(i)];
     c.s(i) = si.number("s", core::between(0, c.length * (1.0 + 1e-6), "m (0..centerline.length)"));
     if (i > 0 && !(c.s(i) > c.s(i - 1))) si.fail("s", "arc lengths must increase strictly along the samples");
-    c.points.row(i) = si.vector3("point").transpose();
+    c.points.row(i) = si.vector3("point", kPosition).transpose();
     c.tangents.row(i) = si.unit_vector("tangent").transpose();
     si.finish();
   }
@@ -62,12 +65,12 @@ SectionPlane read_plane(JsonReader r, const Centerline& c, int expected_index) {
   SectionPlane p;
   p.index = int(r.integer("index", expected_index, expected_index));
   p.name = r.text("name");
-  p.origin = r.vector3("origin");
+  p.origin = r.vector3("origin", kPosition);
   p.normal = r.unit_vector("normal");
   p.major_axis = r.unit_vector("major_axis");
   p.minor_axis = r.unit_vector("minor_axis");
-  p.semi_major = r.number("semi_major", core::positive("m"));
-  p.semi_minor = r.number("semi_minor", core::positive("m"));
+  p.semi_major = r.number("semi_major", core::positive("m", 1e3));
+  p.semi_minor = r.number("semi_minor", core::positive("m", 1e3));
   p.arc_length = r.number("arc_length", core::between(0, c.length * (1.0 + 1e-6), "m (0..centerline.length)"));
   r.finish();
   if (std::abs(p.major_axis.dot(p.normal)) > 1e-3) r.fail("major_axis", "must be perpendicular to normal (|dot| <= 1e-3)");
@@ -85,9 +88,9 @@ SectionPlane read_plane(JsonReader r, const Centerline& c, int expected_index) {
 
 EsophagusAxis read_esophagus(JsonReader r) {
   EsophagusAxis e;
-  e.origin = r.vector3("axis_origin");
+  e.origin = r.vector3("axis_origin", kPosition);
   e.direction = r.unit_vector("axis_direction");
-  e.length = r.number("length", core::positive("m"));
+  e.length = r.number("length", core::positive("m", 1e3));
   JsonReader les = r.object("les");
   e.les_begin = les.number("begin", core::between(0, e.length, "m (0..esophagus.length)"));
   e.les_end = les.number("end", core::between(e.les_begin, e.length, "m (les.begin..esophagus.length)"));
@@ -98,7 +101,7 @@ EsophagusAxis read_esophagus(JsonReader r) {
 }
 
 Points3 read_curve(JsonReader& r, const std::string& key) {
-  const auto rows = r.rows(key, 2, SIZE_MAX, 3);
+  const auto rows = r.rows(key, 2, SIZE_MAX, 3, kPosition);
   Points3 p(static_cast<Eigen::Index>(rows.size()), 3);
   for (std::size_t i = 0; i < rows.size(); ++i) p.row(static_cast<Eigen::Index>(i)) << rows[i][0], rows[i][1], rows[i][2];
   return p;
@@ -198,7 +201,7 @@ PlanesFile read_planes_file(const std::string& path) {
     if (k > 0 && !(f.planes[k].arc_length > f.planes[k - 1].arc_length))
       planes[k].fail("arc_length", "must be greater than the arc_length of the previous plane");
   }
-  if (r.has("cardia")) f.cardia = r.vector3("cardia");
+  if (r.has("cardia")) f.cardia = r.vector3("cardia", kPosition);
   if (r.has("guide_curves")) {
     JsonReader curves = r.object("guide_curves");
     if (curves.has("lesser")) f.lesser_curve = read_curve(curves, "lesser");

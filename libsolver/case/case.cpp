@@ -18,30 +18,32 @@ using nlohmann::json;
 
 // Deeper union/difference nesting than any real case needs; bounds the recursion.
 constexpr int kMaxShapeDepth = 32;
+// Positions and lengths of a case [m]: far beyond any box the solver can grid.
+const core::Range kCoordinate = between(-1e6, 1e6, "m");
 
 Shape parse_shape(JsonReader r, int depth) {
   Shape s;
   const std::string type = r.choice("type", {"half_space", "sphere", "box", "capsule", "union", "difference"});
   if (type == "half_space") {
     s.type = Shape::Type::HalfSpace;
-    s.point = r.vector3("point");
+    s.point = r.vector3("point", kCoordinate);
     s.normal = r.direction("normal");
-    s.amplitude = r.number("amplitude", s.amplitude, between(-1e300, 1e300, "m"));
-    s.wavenumber = r.vector3("wavenumber", s.wavenumber);
+    s.amplitude = r.number("amplitude", s.amplitude, kCoordinate);
+    s.wavenumber = r.vector3("wavenumber", s.wavenumber, between(-1e9, 1e9, "1/m"));
   } else if (type == "sphere") {
     s.type = Shape::Type::Sphere;
-    s.point = r.vector3("center");
-    s.radius = r.number("radius", positive("m", 1e300));
+    s.point = r.vector3("center", kCoordinate);
+    s.radius = r.number("radius", positive("m", 1e6));
   } else if (type == "box") {
     s.type = Shape::Type::Box;
-    s.point = r.vector3("lower");
-    s.point2 = r.vector3("upper");
+    s.point = r.vector3("lower", kCoordinate);
+    s.point2 = r.vector3("upper", kCoordinate);
     if ((s.point2 - s.point).minCoeff() <= 0) r.fail("upper", "must exceed lower in every component");
   } else if (type == "capsule") {
     s.type = Shape::Type::Capsule;
-    s.point = r.vector3("a");
-    s.point2 = r.vector3("b");
-    s.radius = r.number("radius", positive("m", 1e300));
+    s.point = r.vector3("a", kCoordinate);
+    s.point2 = r.vector3("b", kCoordinate);
+    s.radius = r.number("radius", positive("m", 1e6));
   } else {
     s.type = type == "union" ? Shape::Type::Union : Shape::Type::Difference;
     if (depth >= kMaxShapeDepth)
@@ -151,7 +153,7 @@ Case parse_case(const json& j, const std::string& source) {
         grid.fail("cells", "each entry must be an integer in [1, 4096]");
       f.grid.n[d] = cells[d].get<int>();
     }
-    const Eigen::Vector3d lower = grid.vector3("lower", between(-1e6, 1e6, "m")), upper = grid.vector3("upper", between(-1e6, 1e6, "m"));
+    const Eigen::Vector3d lower = grid.vector3("lower", kCoordinate), upper = grid.vector3("upper", kCoordinate);
     std::array<double, 3> h{};
     for (int d = 0; d < 3; ++d) {
       if (upper[d] <= lower[d]) grid.fail("upper", "must exceed grid.lower in every component");
