@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "libgeom/checks/surface_checks.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libgeom/io/staging_dir.hpp"
 #include "libgeom/io/surface_io.hpp"
 #include "libgeom/io/vtu_io.hpp"
@@ -103,7 +104,7 @@ void write_model_outputs(const GmshSession&, const StomachModel& model, const st
     write_surface(staging.path(name + "_" + n + "." + ext), s, options.surface_format);
   }
   next("planes.json");
-  write_json_file(staging.path("planes.json"), planes_json(model.layout, model.params, model.kind));
+  write_planes_file(staging.path("planes.json"), make_planes_file(model.layout, model.params, model.kind));
   next(name + "_midplane.csv");
   write_midplane_csv(staging.path(name + "_midplane.csv"), mesh);
 

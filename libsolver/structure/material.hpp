@@ -19,7 +19,7 @@
 // fiber the extra stiffness is C'/lambda^2.
 //
 // Stable time step: an explicit structure update resolves the fastest elastic wave,
-// c = sqrt((kappa + 2 C + C'/lambda_min^2) / rho), so dt <= h / c (see structure_wave_speed).
+// c = sqrt((kappa + 2 C + C'/lambda_min^2) / rho), so dt <= h / c.
 // kappa therefore trades incompressibility against time step: with the defaults
 // (C = 400 Pa, C' = 4 kPa, kappa = 40 kPa, rho = 1000 kg/m^3, lambda_min = 0.5) c = 7.5 m/s
 // and dt <= 3.3e-4 s at h = 2.5 mm; kappa = 400 kPa would cut dt by about 3.
@@ -34,6 +34,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "libgeom/core/json_reader.hpp"
 
 namespace gisim::solver {
 
@@ -54,9 +56,10 @@ struct MaterialTable {
 /// Parses a material block
 ///   {"default": {...}, "layers": {"CM": {"matrix_modulus": 400, "fiber_modulus": 4000,
 ///    "bulk_modulus": 40000, "fiber_tension_only": false}, ...}}
-/// Every key optional; unknown keys, non-finite or out-of-range values throw
-/// std::runtime_error "FILE: field ... ". Moduli in Pa.
-MaterialTable parse_material_table(const nlohmann::json& block, const std::string& file);
+/// (the object `block` reads, a whole file or a case's "materials"). Every key optional, each
+/// default the struct's; unknown keys, non-finite or out-of-range values throw
+/// core::InputError "FILE: field 'a.b' = VALUE: what is allowed". Moduli in Pa.
+MaterialTable parse_material_table(core::JsonReader block);
 
 /// Reads a material file (the block above at the root).
 MaterialTable load_material_table(const std::string& path);
@@ -85,9 +88,5 @@ Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vec
 /// (row-major flattening of P and F). Requires det F > 0.
 Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
                                                          double lambda, const ElementMaterial& m);
-
-/// Fastest small-strain elastic wave speed [m/s]: sqrt((kappa + 2 C + C'/lambda_min^2) / rho),
-/// rho [kg/m^3], lambda_min the smallest fiber rest length in use.
-double structure_wave_speed(const LayerMaterial& m, double density, double lambda_min);
 
 }  // namespace gisim::solver
