@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libgeom/core/atomic_file.hpp"
 #include "libgeom/io/json_fields.hpp"
+#include "libsolver/io/diagnostics_columns.hpp"
 
 namespace gisim::solver {
 
@@ -111,7 +113,7 @@ RunSummaryRecord read_run_summary(const std::string& path) {
 std::vector<int> section_planes(const CsvColumns& csv) {
   std::vector<int> planes;
   for (const std::string& n : csv.names()) {
-    const std::string pre = "area_", post = "_m2";
+    const std::string pre = columns::section_area_prefix, post = columns::section_area_suffix;
     if (n.size() <= pre.size() + post.size() || n.compare(0, pre.size(), pre) != 0 ||
         n.compare(n.size() - post.size(), post.size(), post) != 0)
       continue;
@@ -132,18 +134,18 @@ PeristalsisRun read_peristalsis_run(const std::string& dir) {
 
   PeristalsisRun run;
   run.dir = dir;
-  run.step = diag.column("step", n);
-  run.t_s = diag.column("t_s", n);
-  run.wall_s = diag.column("wall_s", n);
-  run.kinetic_energy_J = diag.column("kinetic_energy_J", n);
-  run.cavity_volume_m3 = diag.column("cavity_volume_m3", n);
-  run.outflow_m3 = diag.column("outflow_m3", n);
-  run.structure_kinetic_energy_J = diag.column("structure_kinetic_energy_J", n);
-  run.elastic_energy_J = diag.column("elastic_energy_J", n);
-  run.min_J = diag.column("min_J", n);
-  run.inverted_elements = diag.column("inverted_elements", n);
+  run.step = diag.column(columns::step.name, n);
+  run.t_s = diag.column(columns::time.name, n);
+  run.wall_s = diag.column(columns::wall.name, n);
+  run.kinetic_energy_J = diag.column(columns::kinetic_energy.name, n);
+  run.cavity_volume_m3 = diag.column(columns::cavity_volume.name, n);
+  run.outflow_m3 = diag.column(columns::outflow.name, n);
+  run.structure_kinetic_energy_J = diag.column(columns::structure_kinetic_energy.name, n);
+  run.elastic_energy_J = diag.column(columns::elastic_energy.name, n);
+  run.min_J = diag.column(columns::min_J.name, n);
+  run.inverted_elements = diag.column(columns::inverted_elements.name, n);
 
-  const std::vector<double> sec_step = sec.column("step", n);
+  const std::vector<double> sec_step = sec.column(columns::step.name, n);
   for (std::size_t r = 0; r < n; ++r)
     if (sec_step[r] != run.step[r]) {
       std::ostringstream s;
@@ -152,13 +154,12 @@ PeristalsisRun read_peristalsis_run(const std::string& dir) {
       throw std::runtime_error(s.str());
     }
   for (int plane : section_planes(sec)) {
-    const std::string i = std::to_string(plane);
     SectionSeries s;
     s.plane = plane;
-    s.area_m2 = sec.column("area_" + i + "_m2", n);
-    s.axial_mean_m_s = sec.column("axial_mean_" + i + "_m_s", n);
-    s.axial_min_m_s = sec.column("axial_min_" + i + "_m_s", n);
-    s.axial_max_m_s = sec.column("axial_max_" + i + "_m_s", n);
+    s.area_m2 = sec.column(columns::section_area(plane), n);
+    s.axial_mean_m_s = sec.column(columns::section_axial_mean(plane), n);
+    s.axial_min_m_s = sec.column(columns::section_axial_min(plane), n);
+    s.axial_max_m_s = sec.column(columns::section_axial_max(plane), n);
     run.sections.push_back(std::move(s));
   }
   const fs::path summary = fs::path(dir) / "run_summary.json";
@@ -503,22 +504,15 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   return md.str();
 }
 
-void write_file_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!(f << text) || !f.flush()) throw std::runtime_error(tmp.string() + ": cannot write file");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path.string() + ": cannot rename from " + tmp.string() + ": " + ec.message());
+void write_text(const fs::path& path, const std::string& text) {
+  core::write_atomically(path.string(), [&](std::ostream& o) { o << text; });
 }
 
 }  // namespace
 
 void write_peristalsis_summary(const PeristalsisReport& report, const std::string& out_dir) {
-  write_file_atomically(fs::path(out_dir) / "summary.md", summary_markdown(report));
-  write_file_atomically(fs::path(out_dir) / "summary.json", summary_json(report).dump(2) + "\n");
+  write_text(fs::path(out_dir) / "summary.md", summary_markdown(report));
+  write_text(fs::path(out_dir) / "summary.json", summary_json(report).dump(2) + "\n");
 }
 
 }  // namespace gisim::solver

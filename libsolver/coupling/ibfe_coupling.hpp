@@ -3,13 +3,16 @@
 // structure and the coupling operators:
 //   1. X^{n+1/2} = X^n + dt/2 U^n;
 //   2. G = f_elastic(X^{n+1/2}) [N]; force density F = M^-1 G [N/m^3]; point forces w_q F(X_q)
-//      at the interaction points of X^{n+1/2}, spread into the fluid's body force;
+//      at the interaction points of X^{n+1/2}, spread into the coupling's force field;
 //   3. the fluid advances by dt with that force held constant;
 //   4. U^{n+1/2} = M^-1 (interpolated (u^n + u^{n+1})/2 at X^{n+1/2}, weighted);
 //   5. X^{n+1} = X^n + dt U^{n+1/2}, U^{n+1} = U^{n+1/2}.
 // The solid is neutrally buoyant and part of the ambient fluid (paper, section 2.2): it adds
 // no mass, only the elastic force. The caller sets fiber rest lengths (activation) before step.
-// The coupling owns fluid.body_force(): it is overwritten with the spread force every step.
+// The coupling is one of the fluid's force sources (registered for its lifetime), so several
+// bodies, tethers or surface tension add up: with several bodies each does steps 1-2
+// (spread_midpoint_force), the fluid steps once with the sum, then each does 4-5 (move) with
+// the same average fluid velocity. step() is the whole sequence for a single body.
 // A step depends only on (positions, velocities) and the fluid state, so the structure
 // checkpoint (structure/structure_checkpoint.hpp) plus the fluid's restarts bit for bit.
 // The structure must stay at least 2 cells inside the grid (see MacInteraction).
@@ -46,11 +49,18 @@ struct IBFETimes {
   double fluid = 0;             ///< the flow solver's step
 };
 
-class IBFECoupling {
+/// average = (a + b) / 2 entry by entry (the midpoint fluid velocity of a step).
+void average_face_fields(const FaceField& a, const FaceField& b, FaceField& average);
+
+class IBFECoupling : public ForceSource {
  public:
-  /// Keeps references to fluid and structure (both must outlive this object). Positions start
-  /// at the structure's reference coordinates, velocities at zero.
-  IBFECoupling(FlowSolver& fluid, ElasticModel& structure, const IBFEOptions& options = {});
+  /// Keeps references to fluid and structure (both must outlive this object) and registers
+  /// itself as a force source of the fluid. Positions start at the structure's reference
+  /// coordinates, velocities at zero.
+  IBFECoupling(FlowSolver& fluid, ElasticStructure& structure, const IBFEOptions& options = {});
+  ~IBFECoupling() override;
+  IBFECoupling(const IBFECoupling&) = delete;
+  IBFECoupling& operator=(const IBFECoupling&) = delete;
 
   geom::Points3& positions() { return x_; }
   const geom::Points3& positions() const { return x_; }
@@ -65,17 +75,27 @@ class IBFECoupling {
   /// an element inverts (naming the count and the step time) or a point leaves the grid.
   IBFEStepReport step(double dt);
 
+  /// Steps 1-2 for a step of dt [s]: midpoint positions, forces, spread force (held until the
+  /// next call). Throws std::runtime_error if a point leaves the grid.
+  void spread_midpoint_force(double dt);
+  /// Steps 4-5 after the fluid stepped, with average = (u^n + u^{n+1})/2 [m/s]. Returns the
+  /// step's report (its fluid part left to the caller); throws like step() on inversion.
+  IBFEStepReport move(double dt, const FaceField& average);
+
+  /// ForceSource: adds the spread force density [N/m^3] of the last spread_midpoint_force.
+  void add_force_density(double t, FaceField& f) const override;
+  bool varies_within_step() const override { return false; }
+
   /// Optional external load: a pressure on boundary triangles (oriented out of the solid),
   /// evaluated at X^{n+1/2} with the elastic force. nullptr removes it. The load is copied.
   void set_pressure_load(const PressureLoad* load);
 
   const IBFETimes& times() const { return times_; }
 
-  /// The last step's midpoint state: positions X^{n+1/2} [m] and the fluid velocity
-  /// (u^n + u^{n+1})/2 [m/s] the structure moved with. Fluxes measured on them (with
-  /// velocities() = U^{n+1/2}) are consistent with the position update.
+  /// The last step's midpoint positions X^{n+1/2} [m]. Fluxes measured on them with the
+  /// average fluid velocity the structure moved with (and velocities() = U^{n+1/2}) are
+  /// consistent with the position update.
   const geom::Points3& midpoint_positions() const { return x_half_; }
-  const FaceField& midpoint_fluid_velocity() const { return average_velocity_; }
   const MacInteraction& interaction() const { return interaction_; }
 
   /// Elastic energy [J] at the current positions and structure kinetic energy [J] with density
@@ -85,16 +105,18 @@ class IBFECoupling {
 
  private:
   FlowSolver& fluid_;
-  ElasticModel& structure_;
+  ElasticStructure& structure_;
   IBFEOptions options_;
   InteractionPoints points_;
   L2Projection projection_;
   MacInteraction interaction_;
   geom::Points3 x_, u_, x_half_, nodal_force_, force_density_, point_force_, point_velocity_, rhs_;
-  FaceField previous_velocity_, average_velocity_;
+  FaceField force_;                              ///< spread force density [N/m^3]
+  FaceField previous_velocity_, average_velocity_;  ///< step() only
   Eigen::VectorXd J_, stretch_;
   PressureLoad load_;
   IBFETimes times_;
+  IBFEStepReport report_;  ///< the step in progress (spread, then move)
 };
 
 }  // namespace gisim::solver

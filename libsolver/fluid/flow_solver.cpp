@@ -183,6 +183,17 @@ void FlowSolver::check_state(const char* where) const {
     throw std::runtime_error("step " + std::to_string(state_.step) + " (" + where + "): non-finite pressure or level set");
 }
 
+void FlowSolver::add_force_source(const ForceSource& source) { force_sources_.push_back(&source); }
+
+void FlowSolver::remove_force_source(const ForceSource& source) {
+  force_sources_.erase(std::remove(force_sources_.begin(), force_sources_.end(), &source), force_sources_.end());
+}
+
+void FlowSolver::sum_force_sources(double t) {
+  for (auto& c : body_force_.c) std::fill(c.begin(), c.end(), 0.0);
+  for (const ForceSource* f : force_sources_) f->add_force_density(t, body_force_);
+}
+
 StepReport FlowSolver::step(double dt) {
   const Grid& g = par_.grid;
   const Boundaries& bc = par_.boundaries;
@@ -213,6 +224,8 @@ StepReport FlowSolver::step(double dt) {
   // The interface moves at most cfl*h per step, so between reinitialisations it
   // stays inside this band; the WENO stencil needs 3 more cells of valid phi.
   const double band = par_.reinit_interval > 0 ? (par_.reinit_interval * par_.cfl + 6) * g.h : HUGE_VAL;
+  bool varying_force = false;
+  for (const ForceSource* f : force_sources_) varying_force = varying_force || f->varies_within_step();
   for (int stage = 0; stage < 3; ++stage) {
     const double e = extrapolate ? extrapolation[stage] : 0.0;
     for (int c = 0; c < 3; ++c) {
@@ -221,7 +234,7 @@ StepReport FlowSolver::step(double dt) {
       const double* up = s.previous_velocity.c[c].data();
       for_each_entry(g, [&](std::ptrdiff_t i) { a[i] = un[i] + e * (un[i] - up[i]); });
     }
-    if (body_force_fn_) body_force_fn_(stage_time[stage], body_force_);
+    if (stage == 0 || varying_force) sum_force_sources(stage_time[stage]);
     cell_viscosity(s.level_set, mu_);
     convective_rhs(g, unknowns_, advect_, rho_, u_stage_, flux_a_, flux_b_, rhs_rho_, rhs_m_);
     add_viscous_force(g, unknowns_, u_stage_, mu_, rhs_m_);
@@ -306,7 +319,7 @@ PoissonStats FlowSolver::initialise_pressure() {
   const Grid& g = par_.grid;
   const Boundaries& bc = par_.boundaries;
   face_density(state_.level_set, rho_);
-  if (body_force_fn_) body_force_fn_(state_.time, body_force_);
+  sum_force_sources(state_.time);
   for (int c = 0; c < 3; ++c) {
     double* force = rhs_m_.c[c].data();
     double* beta = rhs_rho_.c[c].data();

@@ -19,11 +19,12 @@
 // Viscosity is explicit, so dt obeys a viscous limit; see compute_dt().
 #include <Eigen/Core>
 #include <array>
-#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "libsolver/fluid/face_loops.hpp"
+#include "libsolver/fluid/force_source.hpp"
 #include "libsolver/grid/boundary.hpp"
 #include "libsolver/grid/grid.hpp"
 #include "libsolver/levelset/levelset.hpp"
@@ -100,11 +101,13 @@ class FlowSolver {
   const FlowState& state() const { return state_; }
   void apply_boundary_conditions();
 
-  /// External force density f [N/m^3] on faces, held constant over a step (the entry
-  /// point where an immersed structure spreads its force).
-  FaceField& body_force() { return body_force_; }
-  /// Optional time-dependent force: called with each RK stage time [s] to fill f.
-  void set_body_force_function(std::function<void(double, FaceField&)> fn) { body_force_fn_ = std::move(fn); }
+  /// Registers a force on the fluid (kept by reference: it must outlive its registration).
+  /// The external force density f of a step is the sum of the registered sources, in the
+  /// order they were added, at each RK stage time (once per step when none varies within one).
+  void add_force_source(const ForceSource& source);
+  void remove_force_source(const ForceSource& source);
+  /// The summed force density [N/m^3] of the last step (or pressure initialisation).
+  const FaceField& body_force() const { return body_force_; }
 
   /// Largest stable step [s] and the bound that set it, clamped to reach t_end.
   std::pair<double, DtLimit> compute_dt(double t_end) const;
@@ -133,13 +136,15 @@ class FlowSolver {
   void cell_viscosity(const Field& phi, Field& mu) const;
   void check_state(const char* where) const;
   double max_divergence(const FaceField& u) const;
+  /// body_force_ = sum of the sources at time t.
+  void sum_force_sources(double t);
 
   FlowParameters par_;
   bool two_phase_ = true;  ///< the fluids differ in density or viscosity
   std::array<FaceBox, 3> unknowns_;
   FlowState state_;
   FaceField body_force_;
-  std::function<void(double, FaceField&)> body_force_fn_;
+  std::vector<const ForceSource*> force_sources_;
   // Work arrays, allocated once.
   FaceField rho0_, rho_, u_stage_, rhs_rho_, rhs_m_, advect_;
   Field phi0_, phi_rhs_, mu_, div_, flux_a_, flux_b_;

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "libsolver/io/vtk_output.hpp"
+#include "libgeom/core/atomic_file.hpp"
 
 namespace gisim::solver {
 
@@ -37,10 +37,9 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowState
   hd.has_previous_velocity = s.has_previous_velocity;
   hd.previous_dt = s.previous_dt;
   hd.values_per_field = std::int64_t(grid.size());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error(path + ": cannot write checkpoint");
+  core::write_atomically(
+      path,
+      [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(&hd), sizeof hd);
     auto put = [&](const Field& f) { out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(f.size() * sizeof(double))); };
     for (int c = 0; c < 3; ++c) put(s.velocity.c[c]);
@@ -48,10 +47,8 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowState
     put(s.pressure);
     put(s.level_set);
     put(s.pressure_increment);
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": checkpoint write failed (disk full?)");
-  }
-  commit_file(tmp, path);
+      },
+      core::Durability::Fsync);
 }
 
 void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "libgeom/core/atomic_file.hpp"
 #include "libsolver/io/vtk_output.hpp"
 
 namespace gisim::solver {
@@ -22,10 +23,7 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
   const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
   const char names[3] = {'x', 'y', 'z'};
   const FlowState& s = fluid.state();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+  core::write_atomically(path, [&](std::ostream& out) {
     char line[256];
     std::snprintf(line, sizeof line, "# t = %.9g s, step %ld, plane %c = %.9g m; columns %c_m %c_m u_%c_m_s u_%c_m_s speed_m_s\n",
                   s.time, s.step, names[axis], position, names[a], names[b], names[a], names[b]);
@@ -66,9 +64,7 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
       std::snprintf(line, sizeof line, "%.6e %.6e\n%.6e %.6e\n\n", cut[0][a], cut[0][b], cut[1][a], cut[1][b]);
       out << line;
     }
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  commit_file(tmp, path);
+  });
 }
 
 }  // namespace gisim::solver

@@ -11,6 +11,7 @@
 #include <vtkPolyData.h>
 #include <vtkXMLImageDataWriter.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLWriter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,12 +19,19 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "libgeom/io/vtk_xml_file.hpp"
+#include "libgeom/core/atomic_file.hpp"
 
 namespace gisim::solver {
 
-void commit_file(const std::string& tmp, const std::string& path) {
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename from " + tmp);
+void write_vtk_xml(vtkXMLWriter* writer, const std::string& path) {
+  core::write_file_atomically(path, [&](const std::string& tmp) {
+    writer->SetFileName(tmp.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToLZ4();  // zlib dominated output time on large grids and meshes
+    if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+      throw std::runtime_error(path + ": VTK XML writer failed (error code " + std::to_string(writer->GetErrorCode()) + ")");
+  });
 }
 
 namespace {
@@ -84,7 +92,7 @@ void write_fields_vti(const std::string& path, const FlowSolver& solver) {
   image->GetFieldData()->AddArray(time);
   vtkNew<vtkXMLImageDataWriter> writer;
   writer->SetInputData(image);
-  geom::write_vtk_xml_atomically(writer, path);
+  write_vtk_xml(writer, path);
 }
 
 long write_zero_level_set_vtp(const std::string& path, const Grid& g, const Field& phi) {
@@ -105,7 +113,7 @@ long write_zero_level_set_vtp(const std::string& path, const Grid& g, const Fiel
   contour->Update();
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputConnection(contour->GetOutputPort());
-  geom::write_vtk_xml_atomically(writer, path);
+  write_vtk_xml(writer, path);
   return contour->GetOutput()->GetNumberOfCells();
 }
 
@@ -161,22 +169,19 @@ void write_slice_png(const std::string& path, const FlowSolver& solver, int axis
       rgb->SetTuple3(vtkIdType(x) + vtkIdType(width) * y, 255 * r, 255 * gr, 255 * bl);
     }
   image->GetPointData()->SetScalars(rgb);
-  const std::string tmp = path + ".tmp.png";
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(image);
-  writer->Write();
-  if (writer->GetErrorCode() != 0) throw std::runtime_error(path + ": PNG write failed");
-  commit_file(tmp, path);
+  core::write_file_atomically(path, [&](const std::string& tmp) {
+    vtkNew<vtkPNGWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(image);
+    writer->Write();
+    if (writer->GetErrorCode() != 0) throw std::runtime_error(path + ": PNG write failed");
+  });
 }
 
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) { write_pvd_parts(path, {&entries}); }
 
 void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
+  core::write_atomically(path, [&](std::ostream& out) {
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
     char buf[64];
     for (std::size_t part = 0; part < series.size(); ++part)
@@ -185,9 +190,7 @@ void write_pvd_parts(const std::string& path, const std::vector<const std::vecto
         out << "    <DataSet timestep=\"" << buf << "\" part=\"" << part << "\" file=\"" << e.file << "\"/>\n";
       }
     out << "  </Collection>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  commit_file(tmp, path);
+  });
 }
 
 }  // namespace gisim::solver

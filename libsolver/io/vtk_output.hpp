@@ -7,6 +7,8 @@
 
 #include "libsolver/fluid/flow_solver.hpp"
 
+class vtkXMLWriter;
+
 namespace gisim::solver {
 
 /// Writes the cell-centred fields of the solver's current state to `path` (.vti):
@@ -38,7 +40,9 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 /// series k is written as part k, so ParaView opens them together as one multiblock dataset.
 void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series);
 
-/// Renames `tmp` onto `path` (atomic on one file system); throws on failure.
-void commit_file(const std::string& tmp, const std::string& path);
+/// Writes `writer`'s input (set by the caller) to `path` through core::write_file_atomically:
+/// binary appended, LZ4-compressed. Throws std::runtime_error naming the path when Write()
+/// fails or reports an error code (VTK 9.1 returns success on a full disk but sets the code).
+void write_vtk_xml(vtkXMLWriter* writer, const std::string& path);
 
 }  // namespace gisim::solver

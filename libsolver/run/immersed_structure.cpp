@@ -2,14 +2,15 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "libsolver/structure/structure_checkpoint.hpp"
 #include "libsolver/structure/structure_output.hpp"
 
 namespace gisim::solver {
 
-ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolver& fluid)
-    : settings_(settings), fluid_(fluid), mesh_(read_structure_vtu(settings.mesh)) {
+ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolver& fluid, std::string name)
+    : settings_(settings), fluid_(fluid), name_(std::move(name)), mesh_(read_structure_vtu(settings.mesh)) {
   model_ = std::make_unique<ElasticModel>(mesh_.mesh.nodes, mesh_.mesh.tets, mesh_.fiber,
                                           element_materials(mesh_, settings.materials));
   update_rest_lengths(fluid.state().time);
@@ -40,47 +41,56 @@ double ImmersedStructure::stable_dt() const {
   return settings_.cfl * coupling_->structure_dt(fluid_.parameters().fluids[1].density);
 }
 
-IBFEStepReport ImmersedStructure::step(double dt) {
+void ImmersedStructure::spread_midpoint_force(double dt) {
   update_rest_lengths(fluid_.state().time + 0.5 * dt);
-  const IBFEStepReport report = coupling_->step(dt);
+  coupling_->spread_midpoint_force(dt);
+}
+
+IBFEStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid_velocity) {
+  const IBFEStepReport report = coupling_->move(dt, average_fluid_velocity);
+  interaction_points_ = report.interaction_points;
   health_ = {report.min_J, report.inverted};
   if (cavity_) {
     outflow_rate_ = cavity_->outflow_rate(coupling_->midpoint_positions(), coupling_->velocities(),
-                                          coupling_->midpoint_fluid_velocity(), coupling_->interaction());
+                                          average_fluid_velocity, coupling_->interaction());
     outflow_volume_ += dt * outflow_rate_;
   }
   return report;
 }
 
-std::string ImmersedStructure::csv_header() {
-  return ",cavity_volume_m3,outflow_rate_m3_s,outflow_m3,structure_kinetic_energy_J,elastic_energy_J,"
-         "structure_max_speed_m_s,min_J,inverted_elements,interaction_points";
-}
-
-void ImmersedStructure::write_csv_values(std::ostream& out, Eigen::Index interaction_points) {
+std::vector<CsvColumn> ImmersedStructure::diagnostics_columns() {
+  namespace col = columns;
   const double density = fluid_.parameters().fluids[1].density;
-  out << ',' << (cavity_ ? cavity_->volume(coupling_->positions()) : NAN) << ',' << outflow_rate_ << ',' << outflow_volume_
-      << ',' << coupling_->structure_kinetic_energy(density) << ',' << coupling_->elastic_energy() << ','
-      << coupling_->velocities().rowwise().norm().maxCoeff() << ',' << health_.min_J << ',' << health_.inverted << ','
-      << interaction_points;
+  return {
+      csv_column(col::cavity_volume, [this](std::ostream& o) { o << (cavity_ ? cavity_->volume(coupling_->positions()) : NAN); }),
+      csv_column(col::outflow_rate, [this](std::ostream& o) { o << outflow_rate_; }),
+      csv_column(col::outflow, [this](std::ostream& o) { o << outflow_volume_; }),
+      csv_column(col::structure_kinetic_energy, [this, density](std::ostream& o) { o << coupling_->structure_kinetic_energy(density); }),
+      csv_column(col::elastic_energy, [this](std::ostream& o) { o << coupling_->elastic_energy(); }),
+      csv_column(col::structure_max_speed, [this](std::ostream& o) { o << coupling_->velocities().rowwise().norm().maxCoeff(); }),
+      csv_column(col::min_J, [this](std::ostream& o) { o << health_.min_J; }),
+      csv_column(col::inverted_elements, [this](std::ostream& o) { o << health_.inverted; }),
+      csv_column(col::interaction_points, [this](std::ostream& o) { o << interaction_points_; }),
+  };
 }
 
-std::string ImmersedStructure::sections_header() const {
-  std::string h = "step,t_s";
-  for (const SectionPlaneSpec& p : sections_->planes()) {
-    const std::string i = std::to_string(p.index);
-    h += ",area_" + i + "_m2,axial_mean_" + i + "_m_s,axial_min_" + i + "_m_s,axial_max_" + i + "_m_s";
+std::vector<BodyTable> ImmersedStructure::tables() {
+  if (!sections_) return {};
+  BodyTable t;
+  t.file = "sections.csv";
+  t.columns.push_back(csv_column(columns::step, [this](std::ostream& o) { o << fluid_.state().step; }));
+  t.columns.push_back(csv_column(columns::time, [this](std::ostream& o) { o << fluid_.state().time; }));
+  const std::vector<SectionPlaneSpec>& planes = sections_->planes();
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    const int i = planes[k].index;
+    t.columns.push_back({columns::section_area(i), "m^2", [this, k](std::ostream& o) { o << section_values_[k].area; }});
+    t.columns.push_back({columns::section_axial_mean(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_mean; }});
+    t.columns.push_back({columns::section_axial_min(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_min; }});
+    t.columns.push_back({columns::section_axial_max(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_max; }});
   }
-  return h;
-}
-
-void ImmersedStructure::write_sections_row(std::ostream& out) {
   // The current state's fluid velocity: after a step its ghosts are filled.
-  sections_->measure(coupling_->positions(), fluid_.state().velocity, coupling_->interaction(), section_values_);
-  out << fluid_.state().step << ',' << fluid_.state().time;
-  for (const SectionMeasure& m : section_values_)
-    out << ',' << m.area << ',' << m.axial_mean << ',' << m.axial_min << ',' << m.axial_max;
-  out << '\n';
+  t.prepare = [this] { sections_->measure(coupling_->positions(), fluid_.state().velocity, coupling_->interaction(), section_values_); };
+  return {t};
 }
 
 void ImmersedStructure::write_frame(const std::string& path) {

@@ -1,20 +1,17 @@
 #include "libsolver/run/simulation.hpp"
 
 #include <omp.h>
-#include <sys/resource.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <regex>
-#include <sstream>
-#include <vector>
+#include <stdexcept>
 
+#include "libgeom/core/atomic_file.hpp"
 #include "libsolver/io/checkpoint.hpp"
 #include "libsolver/io/midplane_frame.hpp"
-#include "libsolver/io/vtk_output.hpp"
 #include "libsolver/levelset/shapes.hpp"
 #include "libsolver/run/immersed_structure.hpp"
 
@@ -40,28 +37,35 @@ void set_initial_state(const Case& c, FlowSolver& solver) {
   solver.initialise_pressure();
 }
 
-namespace {
-
-const char* kCsvHeader =
-    "step,t_s,dt_s,dt_limit,kinetic_energy_J,max_speed_m_s,max_div_1_s,inside_volume_m3,inside_centroid_x_m,"
-    "inside_centroid_y_m,inside_centroid_z_m,outside_volume_m3,outside_centroid_x_m,outside_centroid_y_m,outside_centroid_z_m,"
-    "poisson_iterations,poisson_relative_residual,wall_s";
-
-// Keeps the header and the rows up to `step` of an existing CSV (used on restart).
-void truncate_csv(const std::string& path, long step) {
-  std::ifstream in(path);
-  std::vector<std::string> keep;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (keep.empty()) { keep.push_back(line); continue; }
-    if (std::stol(line.substr(0, line.find(','))) <= step) keep.push_back(line);
-  }
-  in.close();
-  std::ofstream out(path + ".tmp");
-  for (const auto& l : keep) out << l << "\n";
-  out.close();
-  commit_file(path + ".tmp", path);
+std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std::string& name) {
+  const fs::path p(fluid_checkpoint);
+  return (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
 }
+
+std::string structure_checkpoint_path(const std::string& fluid_checkpoint) {
+  return body_checkpoint_path(fluid_checkpoint, "structure");
+}
+
+OutputSchedule::OutputSchedule(double interval, double start_time) : interval_(interval) {
+  written(start_time);
+}
+
+bool OutputSchedule::due(double time, bool last) const {
+  return last || (interval_ > 0 && time >= double(next_) * interval_ * (1 - 1e-12));
+}
+
+void OutputSchedule::written(double time) {
+  if (interval_ > 0) next_ = long(std::floor(time / interval_ + 1e-9)) + 1;
+}
+
+CheckpointPolicy::CheckpointPolicy(long steps, double seconds, double now)
+    : steps_(steps), seconds_(seconds), last_wall_(now) {}
+
+bool CheckpointPolicy::due(long step, double now) const {
+  return (steps_ > 0 && step % steps_ == 0) || (seconds_ > 0 && now - last_wall_ >= seconds_);
+}
+
+namespace {
 
 // Entries of an existing .pvd with time <= t (used on restart).
 std::vector<PvdEntry> read_pvd(const std::string& path, double t) {
@@ -99,227 +103,301 @@ void write_run_summary(const std::string& path, const RunSummary& s, const Grid&
                         {"coupling", s.structure_times.coupling},
                         {"fluid", s.structure_nodes ? s.structure_times.fluid : s.times.advection + s.times.level_set + s.times.pressure},
                         {"output", s.output_seconds}}}};
-  std::ofstream(path + ".tmp") << j.dump(2) << "\n";
-  commit_file(path + ".tmp", path);
+  core::write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
 }
 
-std::string clock_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
-  const long s = long(seconds + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
+std::vector<CsvColumn> prefixed(std::vector<CsvColumn> columns, const std::string& prefix) {
+  for (CsvColumn& c : columns) c.name = prefix + c.name;
+  return columns;
 }
 
 }  // namespace
 
-std::string structure_checkpoint_path(const std::string& fluid_checkpoint) {
-  const fs::path p(fluid_checkpoint);
-  return (p.parent_path() / (p.stem().string() + "_structure" + p.extension().string())).string();
-}
-
-RunSummary run_case(const Case& c, const RunOptions& options) {
-  RunSummary summary;
-  const double wall_start = omp_get_wtime();
-  fs::create_directories(options.output_directory);
-  const fs::path dir(options.output_directory);
-  const std::string checkpoint_path = (dir / "checkpoint.bin").string();
-  const std::string csv_path = (dir / "diagnostics.csv").string();
-  const std::string sections_path = (dir / "sections.csv").string();
-  const std::string frames_path = (dir / "midplane_frames.csv").string();
-  const bool restart = !options.restart_file.empty();
-
-  if (!options.quiet)
-    std::fprintf(stderr, "[init] %s\n", !restart ? "level set from the initial shape, hydrostatic pressure"
-                                                 : ("state from " + options.restart_file).c_str());
-  FlowSolver solver(c.flow);
-  const Grid& grid = solver.grid();
-  const bool two_phase = solver.two_phase();  // a homogeneous fluid has no interface to draw
-  if (!restart) set_initial_state(c, solver);
-  else {
-    read_checkpoint(options.restart_file, grid, solver.state());
-    solver.apply_boundary_conditions();
+Simulation::Simulation(const Case& c, const RunOptions& options)
+    : case_(c),
+      options_(options),
+      dir_(options.output_directory),
+      checkpoint_path_((fs::path(options.output_directory) / "checkpoint.bin").string()),
+      restart_(!options.restart_file.empty()),
+      wall_start_(omp_get_wtime()),
+      progress_("gisim", 0, options.quiet) {
+  fs::create_directories(dir_);
+  progress_.message(!restart_ ? "level set from the initial shape, hydrostatic pressure" : "state from " + options.restart_file);
+  fluid_ = std::make_unique<FlowSolver>(c.flow);
+  if (!restart_) {
+    set_initial_state(c, *fluid_);
+  } else {
+    read_checkpoint(options.restart_file, fluid_->grid(), fluid_->state());
+    fluid_->apply_boundary_conditions();
   }
-  std::unique_ptr<ImmersedStructure> structure;
   if (c.structure) {
-    if (!options.quiet) std::fprintf(stderr, "[init] structure from %s\n", c.structure->mesh.c_str());
+    progress_.message("structure from " + c.structure->mesh);
     try {
-      structure = std::make_unique<ImmersedStructure>(*c.structure, solver);
+      add_body(std::make_unique<ImmersedStructure>(*c.structure, *fluid_));
     } catch (const std::runtime_error& e) {
       throw CaseError(e.what());  // a bad mesh, layer or planes file is bad input, not a failed run
     }
-    if (restart) structure->read_checkpoint(structure_checkpoint_path(options.restart_file));
-    summary.structure_nodes = long(structure->node_count());
-    summary.structure_elements = long(structure->element_count());
   }
+}
 
-  // CSV files: fresh with a row for the initial state, or cut back to the restart step.
-  const std::string csv_header = std::string(kCsvHeader) + (structure ? ImmersedStructure::csv_header() : "");
-  auto start_csv = [&](const std::string& path, const std::string& header) {
-    if (restart && fs::exists(path)) truncate_csv(path, solver.state().step);
-    else { std::ofstream(path + ".tmp") << header << "\n"; commit_file(path + ".tmp", path); }
+Simulation::~Simulation() = default;
+
+void Simulation::add_body(std::unique_ptr<ImmersedBody> body) {
+  for (const auto& b : bodies_)
+    if (b->name() == body->name()) throw std::invalid_argument("Simulation: a second immersed body named " + body->name());
+  summary_.structure_nodes += long(body->node_count());
+  summary_.structure_elements += long(body->element_count());
+  bodies_.push_back(std::move(body));
+}
+
+std::vector<CsvColumn> Simulation::fluid_columns() {
+  namespace col = columns;
+  const FlowState& s = fluid_->state();
+  const Diagnostics& d = row_diagnostics_;
+  std::vector<CsvColumn> c = {
+      csv_column(col::step, [&s](std::ostream& o) { o << s.step; }),
+      csv_column(col::time, [&s](std::ostream& o) { o << s.time; }),
+      csv_column(col::dt, [this](std::ostream& o) { o << row_.dt; }),
+      csv_column(col::dt_limit, [this](std::ostream& o) { o << (initial_row_ ? "initial" : to_string(row_.limit)); }),
+      csv_column(col::kinetic_energy, [&d](std::ostream& o) { o << d.kinetic_energy; }),
+      csv_column(col::max_speed, [&d](std::ostream& o) { o << d.max_speed; }),
+      // Row 0 has no step: its divergence is the initial field's.
+      csv_column(col::max_divergence, [this, &s, &d](std::ostream& o) { o << (s.step == 0 ? d.max_divergence : row_.fluid.max_divergence); }),
+      csv_column(col::inside_volume, [&d](std::ostream& o) { o << d.phases[0].volume; }),
   };
-  const bool sections = structure && structure->has_sections();
-  start_csv(csv_path, csv_header);
-  if (sections) start_csv(sections_path, structure->sections_header());
-  if (c.output.midplane) start_csv(frames_path, "step,t_s,file");
-  std::vector<PvdEntry> field_entries, surface_entries, structure_entries;
-  if (restart) {
-    field_entries = read_pvd((dir / "fields.pvd").string(), solver.state().time);
-    surface_entries = read_pvd((dir / "surface.pvd").string(), solver.state().time);
-    structure_entries = read_pvd((dir / "structure.pvd").string(), solver.state().time);
+  for (int a = 0; a < 3; ++a) c.push_back(csv_column(col::inside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[0].centroid[a]; }));
+  c.push_back(csv_column(col::outside_volume, [&d](std::ostream& o) { o << d.phases[1].volume; }));
+  for (int a = 0; a < 3; ++a) c.push_back(csv_column(col::outside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[1].centroid[a]; }));
+  c.push_back(csv_column(col::poisson_iterations, [this](std::ostream& o) { o << row_.fluid.poisson.iterations; }));
+  c.push_back(csv_column(col::poisson_residual, [this](std::ostream& o) { o << row_.fluid.poisson.relative_residual; }));
+  c.push_back(csv_column(col::wall, [this](std::ostream& o) { o << omp_get_wtime() - wall_start_; }));
+  return c;
+}
+
+void Simulation::start() {
+  const long step = fluid_->state().step;
+  const double time = fluid_->state().time;
+  if (restart_)
+    for (const auto& b : bodies_) b->read_checkpoint(body_checkpoint_path(options_.restart_file, b->name()));
+
+  // Diagnostics: the fluid's columns then every body's; then every body's own tables.
+  std::vector<CsvColumn> columns = fluid_columns();
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const std::vector<CsvColumn> own = prefixed(bodies_[i]->diagnostics_columns(), i ? bodies_[i]->name() + "_" : "");
+    columns.insert(columns.end(), own.begin(), own.end());
   }
-  std::ofstream csv(csv_path, std::ios::app), sections_csv, frames_csv;
-  csv.precision(10);
-  if (sections) sections_csv.open(sections_path, std::ios::app), sections_csv.precision(10);
-  if (c.output.midplane) frames_csv.open(frames_path, std::ios::app), frames_csv.precision(10);
+  tables_.push_back(std::make_unique<CsvTable>((fs::path(dir_) / "diagnostics.csv").string(), std::move(columns),
+                                               [this] { row_diagnostics_ = fluid_->diagnostics(); }));
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    for (BodyTable& t : bodies_[i]->tables()) {
+      const std::string file = i ? bodies_[i]->name() + "_" + t.file : t.file;
+      tables_.push_back(std::make_unique<CsvTable>((fs::path(dir_) / file).string(), std::move(t.columns), std::move(t.prepare)));
+    }
+  if (case_.output.midplane) {
+    const FlowState& s = fluid_->state();
+    frames_table_ = std::make_unique<CsvTable>(
+        (fs::path(dir_) / "midplane_frames.csv").string(),
+        std::vector<CsvColumn>{csv_column(columns::step, [&s](std::ostream& o) { o << s.step; }),
+                               csv_column(columns::time, [&s](std::ostream& o) { o << s.time; }),
+                               csv_column(columns::frame_file, [this](std::ostream& o) { o << frame_name_; })});
+  }
+  for (auto& t : tables_) t->open(restart_, step);
+  if (frames_table_) frames_table_->open(restart_, step);
 
-  auto write_rows = [&](double dt, const std::string& limit, const StepReport& report, Eigen::Index points) {
-    const FlowState& s = solver.state();
-    const Diagnostics d = solver.diagnostics();
-    csv << s.step << ',' << s.time << ',' << dt << ',' << limit << ',' << d.kinetic_energy << ',' << d.max_speed << ','
-        << (s.step == 0 ? d.max_divergence : report.max_divergence) << ',' << d.phases[0].volume << ','
-        << d.phases[0].centroid[0] << ',' << d.phases[0].centroid[1] << ',' << d.phases[0].centroid[2] << ','
-        << d.phases[1].volume << ',' << d.phases[1].centroid[0] << ',' << d.phases[1].centroid[1] << ','
-        << d.phases[1].centroid[2] << ',' << report.poisson.iterations << ',' << report.poisson.relative_residual << ','
-        << omp_get_wtime() - wall_start;
-    if (structure) structure->write_csv_values(csv, points);
-    csv << '\n';
-    if (sections) structure->write_sections_row(sections_csv);
-  };
-  auto write_output = [&]() {
-    if (!options.write_fields) return;
-    const double t0 = omp_get_wtime();
-    const long step = solver.state().step;
-    const double time = solver.state().time;
-    char name[64];
-    std::snprintf(name, sizeof name, "fields_%06ld.vti", step);
-    write_fields_vti((dir / name).string(), solver);
-    field_entries.push_back({time, name});
-    write_pvd((dir / "fields.pvd").string(), field_entries);
-    if (two_phase) {
-      std::snprintf(name, sizeof name, "surface_%06ld.vtp", step);
-      write_zero_level_set_vtp((dir / name).string(), grid, solver.state().level_set);
-      surface_entries.push_back({time, name});
-      write_pvd((dir / "surface.pvd").string(), surface_entries);
-    }
-    if (structure) {
-      std::snprintf(name, sizeof name, "structure_%06ld.vtu", step);
-      structure->write_frame((dir / name).string());
-      structure_entries.push_back({time, name});
-      write_pvd((dir / "structure.pvd").string(), structure_entries);
-    }
-    std::vector<const std::vector<PvdEntry>*> parts{&field_entries};
-    if (two_phase) parts.push_back(&surface_entries);
-    if (structure) parts.push_back(&structure_entries);
-    write_pvd_parts((dir / "run.pvd").string(), parts);
-    if (c.output.png_slice) {
-      std::snprintf(name, sizeof name, "slice_%06ld.png", step);
-      write_slice_png((dir / name).string(), solver, c.output.png_axis, c.output.png_position, c.output.png_field);
-    }
-    if (c.output.midplane) {
-      std::snprintf(name, sizeof name, "midplane_%06ld.dat", step);
-      static const geom::Points3 no_positions;
-      static const std::vector<StructureFace> no_faces;
-      write_midplane_frame((dir / name).string(), solver, c.output.midplane_axis, c.output.midplane_position,
-                           structure ? structure->positions() : no_positions, structure ? structure->boundary() : no_faces);
-      frames_csv << step << ',' << time << ',' << name << '\n' << std::flush;
-    }
-    summary.output_seconds += omp_get_wtime() - t0;
-  };
-  auto write_checkpoint_now = [&]() {
-    const double t0 = omp_get_wtime();
-    csv.flush();
-    if (sections) sections_csv.flush();
-    // Structure first: a fluid checkpoint on disk always has its structure partner.
-    if (structure) structure->write_checkpoint(structure_checkpoint_path(checkpoint_path));
-    write_checkpoint(checkpoint_path, grid, solver.state());
-    summary.last_checkpoint = checkpoint_path;
-    summary.output_seconds += omp_get_wtime() - t0;
-  };
-  if (!restart) {
-    write_rows(0, "initial", StepReport{}, 0);
+  body_entries_.assign(bodies_.size(), {});
+  if (restart_) {
+    field_entries_ = read_pvd((fs::path(dir_) / "fields.pvd").string(), time);
+    surface_entries_ = read_pvd((fs::path(dir_) / "surface.pvd").string(), time);
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+      body_entries_[i] = read_pvd((fs::path(dir_) / (bodies_[i]->name() + ".pvd")).string(), time);
+  }
+  schedule_ = std::make_unique<OutputSchedule>(case_.output.interval, time);
+  if (!restart_) {
+    row_ = StepResult{};
+    initial_row_ = true;
+    write_diagnostics_row();
+    initial_row_ = false;
     write_output();
   }
-  summary.setup_seconds = omp_get_wtime() - wall_start;
-  summary.output_seconds = 0;  // output inside the time loop only; the first one is setup
+  summary_.setup_seconds = omp_get_wtime() - wall_start_;
+  summary_.output_seconds = 0;  // output inside the time loop only; the first one is setup
+  checkpoints_ = std::make_unique<CheckpointPolicy>(case_.output.checkpoint_steps, case_.output.checkpoint_seconds, omp_get_wtime());
+  t_start_ = time;
+  progress_.begin("run");
+}
 
-  const double interval = c.output.interval;
-  long next_output = interval > 0 ? long(std::floor(solver.state().time / interval + 1e-9)) + 1 : -1;
-  double last_checkpoint_wall = omp_get_wtime(), last_progress_wall = 0;
-  const double t_start = solver.state().time;
+bool Simulation::finished() const {
+  const FlowState& s = fluid_->state();
+  return s.time >= case_.end_time * (1 - 1e-12) || (case_.max_steps > 0 && s.step >= case_.max_steps);
+}
 
-  while (solver.state().time < c.end_time * (1 - 1e-12) && (c.max_steps == 0 || solver.state().step < c.max_steps)) {
-    if (options.stop_request && *options.stop_request) {
-      summary.stopped_by_signal = int(*options.stop_request);
-      write_checkpoint_now();
-      if (!options.quiet)
-        std::fprintf(stderr, "\nstopped by signal %d at step %ld, t = %.6g s; checkpoint %s\n", summary.stopped_by_signal,
-                     solver.state().step, solver.state().time, checkpoint_path.c_str());
+StepResult Simulation::step_fluid_and_bodies() {
+  StepResult r;
+  std::tie(r.dt, r.limit) = fluid_->compute_dt(case_.end_time);
+  for (const auto& b : bodies_) {
+    const double body_dt = b->stable_dt();
+    if (body_dt < r.dt) r.dt = body_dt, r.limit = DtLimit::Structure;
+  }
+  if (bodies_.empty()) {
+    r.fluid = fluid_->step(r.dt);
+    return r;
+  }
+  for (const auto& b : bodies_) b->spread_midpoint_force(r.dt);
+  previous_velocity_ = fluid_->state().velocity;
+  const double t0 = omp_get_wtime();
+  r.fluid = fluid_->step(r.dt);
+  fluid_seconds_ += omp_get_wtime() - t0;
+  average_face_fields(previous_velocity_, fluid_->state().velocity, average_velocity_);
+  for (const auto& b : bodies_) {
+    const IBFEStepReport moved = b->move(r.dt, average_velocity_);
+    r.min_J = std::min(r.min_J, moved.min_J);
+    r.interaction_points += moved.interaction_points;
+  }
+  return r;
+}
+
+void Simulation::write_diagnostics_row() {
+  for (auto& t : tables_) t->write_row();
+}
+
+StepResult Simulation::advance() {
+  StepResult r;
+  try {
+    r = step_fluid_and_bodies();
+  } catch (const std::exception& e) {
+    for (auto& t : tables_) t->flush();
+    throw std::runtime_error(std::string(e.what()) + "; last checkpoint: " +
+                             (summary_.last_checkpoint.empty() ? std::string("none") : summary_.last_checkpoint));
+  }
+  ++summary_.steps;
+  summary_.poisson_iterations += r.fluid.poisson.iterations;
+  const FlowState& s = fluid_->state();
+  const double io0 = omp_get_wtime();
+  row_ = r;
+  write_diagnostics_row();
+  summary_.output_seconds += omp_get_wtime() - io0;
+  if (r.fluid.poisson.iterations >= case_.flow.poisson_max_iterations) {
+    char text[160];
+    std::snprintf(text, sizeof text, "warning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)",
+                  s.step, case_.flow.poisson_max_iterations, r.fluid.poisson.relative_residual);
+    progress_.message(text);
+  }
+  const bool last = finished();
+  if (schedule_->due(s.time, last)) {
+    write_output();
+    schedule_->written(s.time);
+  }
+  const double now = omp_get_wtime();
+  if (checkpoints_->due(s.step, now)) {
+    write_checkpoint();
+    checkpoints_->written(now);
+  }
+  return r;
+}
+
+void Simulation::write_output() {
+  if (!options_.write_fields) return;
+  const double t0 = omp_get_wtime();
+  const fs::path dir(dir_);
+  const long step = fluid_->state().step;
+  const double time = fluid_->state().time;
+  char name[96];
+  std::snprintf(name, sizeof name, "fields_%06ld.vti", step);
+  write_fields_vti((dir / name).string(), *fluid_);
+  field_entries_.push_back({time, name});
+  write_pvd((dir / "fields.pvd").string(), field_entries_);
+  const bool two_phase = fluid_->two_phase();  // a homogeneous fluid has no interface to draw
+  if (two_phase) {
+    std::snprintf(name, sizeof name, "surface_%06ld.vtp", step);
+    write_zero_level_set_vtp((dir / name).string(), fluid_->grid(), fluid_->state().level_set);
+    surface_entries_.push_back({time, name});
+    write_pvd((dir / "surface.pvd").string(), surface_entries_);
+  }
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    std::snprintf(name, sizeof name, "%s_%06ld.vtu", bodies_[i]->name().c_str(), step);
+    bodies_[i]->write_frame((dir / name).string());
+    body_entries_[i].push_back({time, name});
+    write_pvd((dir / (bodies_[i]->name() + ".pvd")).string(), body_entries_[i]);
+  }
+  std::vector<const std::vector<PvdEntry>*> parts{&field_entries_};
+  if (two_phase) parts.push_back(&surface_entries_);
+  for (const auto& e : body_entries_) parts.push_back(&e);
+  write_pvd_parts((dir / "run.pvd").string(), parts);
+  const OutputSettings& out = case_.output;
+  if (out.png_slice) {
+    std::snprintf(name, sizeof name, "slice_%06ld.png", step);
+    write_slice_png((dir / name).string(), *fluid_, out.png_axis, out.png_position, out.png_field);
+  }
+  if (out.midplane) {
+    std::snprintf(name, sizeof name, "midplane_%06ld.dat", step);
+    // The outline is the first body's: the frame format draws one structure.
+    static const geom::Points3 no_positions;
+    static const std::vector<StructureFace> no_faces;
+    const ImmersedBody* body = bodies_.empty() ? nullptr : bodies_.front().get();
+    write_midplane_frame((dir / name).string(), *fluid_, out.midplane_axis, out.midplane_position,
+                         body ? body->positions() : no_positions, body ? body->boundary() : no_faces);
+    frame_name_ = name;
+    frames_table_->write_row();
+    frames_table_->flush();
+  }
+  summary_.output_seconds += omp_get_wtime() - t0;
+}
+
+void Simulation::write_checkpoint() {
+  const double t0 = omp_get_wtime();
+  for (auto& t : tables_) t->flush();
+  for (const auto& b : bodies_) b->write_checkpoint(body_checkpoint_path(checkpoint_path_, b->name()));
+  solver::write_checkpoint(checkpoint_path_, fluid_->grid(), fluid_->state());
+  summary_.last_checkpoint = checkpoint_path_;
+  summary_.output_seconds += omp_get_wtime() - t0;
+}
+
+RunSummary Simulation::run() {
+  start();
+  while (!finished()) {
+    if (options_.stop_request && *options_.stop_request) {
+      summary_.stopped_by_signal = int(*options_.stop_request);
+      write_checkpoint();
+      char text[256];
+      std::snprintf(text, sizeof text, "stopped by signal %d at step %ld, t = %.6g s; checkpoint %s", summary_.stopped_by_signal,
+                    fluid_->state().step, fluid_->state().time, checkpoint_path_.c_str());
+      progress_.message(text);
       break;
     }
-    auto [dt, limit] = solver.compute_dt(c.end_time);
-    if (structure) {
-      const double structure_dt = structure->stable_dt();
-      if (structure_dt < dt) dt = structure_dt, limit = DtLimit::Structure;
-    }
-    StepReport report;
-    IBFEStepReport structure_report;
-    try {
-      if (structure) {
-        structure_report = structure->step(dt);
-        report = structure_report.fluid;
-      } else {
-        report = solver.step(dt);
-      }
-    } catch (const std::exception& e) {
-      csv.flush();
-      throw std::runtime_error(std::string(e.what()) + "; last checkpoint: " +
-                               (summary.last_checkpoint.empty() ? std::string("none") : summary.last_checkpoint));
-    }
-    ++summary.steps;
-    summary.poisson_iterations += report.poisson.iterations;
-    const FlowState& s = solver.state();
-    const double io0 = omp_get_wtime();
-    write_rows(dt, to_string(limit), report, structure_report.interaction_points);
-    summary.output_seconds += omp_get_wtime() - io0;
-    if (report.poisson.iterations >= c.flow.poisson_max_iterations && !options.quiet)
-      std::fprintf(stderr, "\nwarning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)\n",
-                   s.step, c.flow.poisson_max_iterations, report.poisson.relative_residual);
-    const bool last = s.time >= c.end_time * (1 - 1e-12) || (c.max_steps > 0 && s.step >= c.max_steps);
-    if ((interval > 0 && s.time >= next_output * interval * (1 - 1e-12)) || last) {
-      write_output();
-      if (interval > 0) next_output = long(std::floor(s.time / interval + 1e-9)) + 1;
-    }
-    const double now = omp_get_wtime();
-    if ((c.output.checkpoint_steps > 0 && s.step % c.output.checkpoint_steps == 0) ||
-        (c.output.checkpoint_seconds > 0 && now - last_checkpoint_wall >= c.output.checkpoint_seconds)) {
-      write_checkpoint_now();
-      last_checkpoint_wall = now;
-    }
-    if (!options.quiet && (now - last_progress_wall > 1.0 || last)) {
-      const double done = (s.time - t_start) / (c.end_time - t_start);
-      const double eta = done > 0 ? (now - wall_start) * (1 - done) / done : NAN;
-      std::fprintf(stderr, "\r[run] step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)", s.step, s.time, dt,
-                   to_string(limit).c_str(), report.poisson.iterations, report.poisson.relative_residual);
-      if (structure) std::fprintf(stderr, "  min J %.3f", structure_report.min_J);
-      std::fprintf(stderr, "  %5.1f%%  ETA %s   ", 100 * (s.time / c.end_time), clock_text(eta).c_str());
-      last_progress_wall = now;
-    }
+    const StepResult r = advance();
+    const FlowState& s = fluid_->state();
+    char detail[192];
+    int n = std::snprintf(detail, sizeof detail, "step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)", s.step, s.time,
+                          r.dt, to_string(r.limit).c_str(), r.fluid.poisson.iterations, r.fluid.poisson.relative_residual);
+    if (!bodies_.empty() && n > 0 && n < int(sizeof detail)) std::snprintf(detail + n, sizeof detail - std::size_t(n), "  min J %.3f", r.min_J);
+    progress_.update(s.time - t_start_, case_.end_time - t_start_, detail, finished());
   }
-  if (!summary.stopped_by_signal) write_checkpoint_now();
-  if (!options.quiet) std::fprintf(stderr, "\n");
-  summary.final_step = solver.state().step;
-  summary.final_time = solver.state().time;
-  summary.times = solver.times();
-  if (structure) summary.structure_times = structure->coupling().times();
-  summary.wall_seconds = omp_get_wtime() - wall_start;
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  summary.peak_rss_bytes = double(usage.ru_maxrss) * 1024.0;
-  // Only a finished run gets a summary: its presence tells a pipeline the run is complete.
-  if (!summary.stopped_by_signal) write_run_summary((dir / "run_summary.json").string(), summary, grid);
-  return summary;
+  return finish();
+}
+
+RunSummary Simulation::finish() {
+  if (!summary_.stopped_by_signal) write_checkpoint();
+  for (auto& t : tables_) t->flush();
+  progress_.end();
+  summary_.final_step = fluid_->state().step;
+  summary_.final_time = fluid_->state().time;
+  summary_.times = fluid_->times();
+  summary_.structure_times = IBFETimes{};
+  for (const auto& b : bodies_) {
+    const IBFETimes t = b->times();
+    summary_.structure_times.structure_forces += t.structure_forces;
+    summary_.structure_times.coupling += t.coupling;
+  }
+  summary_.structure_times.fluid = fluid_seconds_;
+  summary_.wall_seconds = omp_get_wtime() - wall_start_;
+  summary_.peak_rss_bytes = core::peak_rss_bytes();
+  if (!summary_.stopped_by_signal) write_run_summary((fs::path(dir_) / "run_summary.json").string(), summary_, fluid_->grid());
+  return summary_;
+}
+
+RunSummary run_case(const Case& c, const RunOptions& options) {
+  Simulation simulation(c, options);  // 1. fluid and bodies at their initial or restart state
+  return simulation.run();            // 2-5. steps, diagnostics, outputs, checkpoints, summary
 }
 
 }  // namespace gisim::solver

@@ -1,11 +1,24 @@
 #pragma once
-// Running a case to completion: initial state, time loop, progress, ParaView output,
-// CSV diagnostics, checkpoints, restart, and clean stops on a signal or a blow-up.
+// Running a case to completion, as a composition (run_case is the short story):
+//   1. setup: the fluid at its initial state or a checkpoint's, the immersed bodies (the
+//      case's structure and any added), their checkpoints on restart;
+//   2. advance one step: dt from the fluid and every body, every body spreads its midpoint
+//      force, the fluid steps once with the sum of its force sources, every body moves;
+//   3. a diagnostics writer (diagnostics.csv and the bodies' tables, declared columns);
+//   4. an output schedule (fields, surfaces, body frames, series, slices, mid-plane frames);
+//   5. a checkpoint policy (every N steps, every S wall seconds, at the end and on a signal).
+// Progress goes through core::Progress; RunOptions::quiet silences it.
 #include <csignal>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "libgeom/core/progress.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/io/csv_table.hpp"
+#include "libsolver/io/vtk_output.hpp"
+#include "libsolver/run/immersed_body.hpp"
 
 namespace gisim::solver {
 
@@ -24,8 +37,8 @@ struct RunSummary {
   double wall_seconds = 0;
   double setup_seconds = 0;        ///< before the first step: initial state or restart, first output
   PhaseTimes times;                ///< advection, level set, pressure [s]
-  IBFETimes structure_times;       ///< structure forces, coupling, fluid step [s] (structure runs)
-  long structure_nodes = 0, structure_elements = 0;
+  IBFETimes structure_times;       ///< body forces, coupling (summed over bodies), fluid step [s] (runs with bodies)
+  long structure_nodes = 0, structure_elements = 0;  ///< summed over bodies
   double peak_rss_bytes = 0;       ///< the process's peak resident memory
   double output_seconds = 0;       ///< fields, surfaces, CSV, checkpoints [s]
   long poisson_iterations = 0;     ///< summed over the steps of this run
@@ -38,17 +51,115 @@ struct RunSummary {
 /// pressure in balance with gravity.
 void set_initial_state(const Case& c, FlowSolver& solver);
 
-/// Runs the case to time.end (or time.max_steps). Throws CaseError when the structure's files
-/// (mesh, layers, planes) are unusable, std::runtime_error on a
-/// blow-up (or inverted structure elements) with the step, the quantity and the last
-/// checkpoint in the message. Writes into the output directory: diagnostics.csv (row 0 is
-/// the initial state), fields_*.vti + fields.pvd, surface_*.vtp + surface.pvd (two-phase
-/// cases), structure_*.vtu + structure.pvd, run.pvd (all series as parts of one time index),
-/// sections.csv, midplane_*.dat + midplane_frames.csv when asked, checkpoint.bin (+
-/// checkpoint_structure.bin) and run_summary.json at the end.
-RunSummary run_case(const Case& c, const RunOptions& options);
-
-/// The structure checkpoint that belongs to a fluid checkpoint: "<stem>_structure<ext>" beside it.
+/// The checkpoint of body `name` that belongs to a fluid checkpoint: "<stem>_<name><ext>" beside it.
+std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std::string& name);
+/// The case structure's: body_checkpoint_path(fluid_checkpoint, "structure").
 std::string structure_checkpoint_path(const std::string& fluid_checkpoint);
+
+/// One step's outcome.
+struct StepResult {
+  double dt = 0;
+  DtLimit limit = DtLimit::Maximum;
+  StepReport fluid;
+  double min_J = 1;                    ///< smallest det F over the bodies at the new state
+  Eigen::Index interaction_points = 0; ///< summed over the bodies
+};
+
+/// When field outputs are due: every `interval` simulated seconds (0: none between the first
+/// and the last) and at the last step.
+class OutputSchedule {
+ public:
+  OutputSchedule(double interval, double start_time);
+  bool due(double time, bool last) const;
+  void written(double time);
+
+ private:
+  double interval_;
+  long next_ = -1;
+};
+
+/// When checkpoints are due: every `steps` steps and every `seconds` wall seconds (0: off).
+class CheckpointPolicy {
+ public:
+  CheckpointPolicy(long steps, double seconds, double now);
+  bool due(long step, double now) const;
+  void written(double now) { last_wall_ = now; }
+
+ private:
+  long steps_;
+  double seconds_, last_wall_;
+};
+
+class Simulation {
+ public:
+  /// Step 1 of the story: the output directory, the fluid (initial state, or the restart
+  /// file's state) and the case's structure as the first body. Throws CaseError when the
+  /// structure's files are unusable.
+  Simulation(const Case& c, const RunOptions& options);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;  // the CSV getters hold this
+  Simulation& operator=(const Simulation&) = delete;
+
+  FlowSolver& fluid() { return *fluid_; }
+  const FlowSolver& fluid() const { return *fluid_; }
+  /// Adds an immersed body built on fluid() (before start()). The first body's diagnostics
+  /// columns and tables keep their plain names (what a one-body run writes); a later body's
+  /// are prefixed with "<name>_". Throws std::invalid_argument on a repeated name.
+  void add_body(std::unique_ptr<ImmersedBody> body);
+  const std::vector<std::unique_ptr<ImmersedBody>>& bodies() const { return bodies_; }
+
+  /// Runs start(), steps until finished() (or a stop request: checkpoint and stop), and finish().
+  RunSummary run();
+
+  /// The bodies' checkpoints on restart, the CSV files (fresh with the initial row, or cut
+  /// back to the restart step), the first output.
+  void start();
+  bool finished() const;
+  /// One step (story step 2), then its diagnostics row, output and checkpoint when due.
+  StepResult advance();
+  /// Bodies first, then the fluid: a fluid checkpoint on disk always has its bodies' partners.
+  void write_checkpoint();
+  /// The final checkpoint (unless stopped by a signal) and run_summary.json (only a finished
+  /// run gets one: its presence tells a pipeline the run is complete).
+  RunSummary finish();
+
+ private:
+  StepResult step_fluid_and_bodies();
+  void write_diagnostics_row();
+  void write_output();
+  std::vector<CsvColumn> fluid_columns();
+
+  Case case_;
+  RunOptions options_;
+  std::string dir_, checkpoint_path_;
+  bool restart_ = false;
+  double wall_start_ = 0;
+  core::Progress progress_;
+  std::unique_ptr<FlowSolver> fluid_;
+  std::vector<std::unique_ptr<ImmersedBody>> bodies_;
+  std::vector<std::unique_ptr<CsvTable>> tables_;  ///< diagnostics.csv first
+  std::unique_ptr<CsvTable> frames_table_;         ///< midplane_frames.csv
+  std::vector<PvdEntry> field_entries_, surface_entries_;
+  std::vector<std::vector<PvdEntry>> body_entries_;
+  std::unique_ptr<OutputSchedule> schedule_;
+  std::unique_ptr<CheckpointPolicy> checkpoints_;
+  StepResult row_;        ///< the step the next diagnostics row describes
+  bool initial_row_ = false;  ///< row 0: the initial state, no step
+  Diagnostics row_diagnostics_;
+  std::string frame_name_;  ///< the mid-plane frame the next frames row names
+  FaceField previous_velocity_, average_velocity_;
+  double fluid_seconds_ = 0, t_start_ = 0;
+  RunSummary summary_;
+};
+
+/// Runs the case to time.end (or time.max_steps): Simulation(c, options).run(). Throws
+/// CaseError when the structure's files (mesh, layers, planes) are unusable,
+/// std::runtime_error on a blow-up (or inverted structure elements) with the step, the
+/// quantity and the last checkpoint in the message. Writes into the output directory:
+/// diagnostics.csv (row 0 is the initial state), fields_*.vti + fields.pvd, surface_*.vtp +
+/// surface.pvd (two-phase cases), structure_*.vtu + structure.pvd, run.pvd (all series as
+/// parts of one time index), sections.csv, midplane_*.dat + midplane_frames.csv when asked,
+/// checkpoint.bin (+ checkpoint_structure.bin) and run_summary.json at the end.
+RunSummary run_case(const Case& c, const RunOptions& options);
 
 }  // namespace gisim::solver

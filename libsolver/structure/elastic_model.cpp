@@ -1,6 +1,7 @@
 #include "libsolver/structure/elastic_model.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -140,6 +141,15 @@ void ElasticModel::append_stiffness(const geom::Points3& x, std::vector<Eigen::T
             triplets[t++] = Eigen::Triplet<double>(3 * tets_(e, a) + i, 3 * tets_(e, b) + k, volume_(e) * v);
           }
   }
+}
+
+double ElasticModel::max_wave_modulus() const {
+  double m = 0;
+  for (std::size_t e = 0; e < material_.size(); ++e) {
+    const double l = lambda_(static_cast<Eigen::Index>(e));
+    m = std::max(m, material_[e].bulk_modulus + 2 * material_[e].matrix_modulus + material_[e].fiber_modulus / (l * l));
+  }
+  return m;
 }
 
 }  // namespace gisim::solver

@@ -18,7 +18,30 @@ namespace gisim::solver {
 /// fiber_modulus 0 (matrix only).
 std::vector<ElementMaterial> element_materials(const StructureMesh& s, const MaterialTable& table);
 
-class ElasticModel {
+/// What the IBFE coupling asks of a structure's elastic law: the linear-tet reference mesh
+/// it places interaction points on and projects with, the nodal forces, the energy, element
+/// health and the stiffest wave modulus for the explicit step limit. ElasticModel is the
+/// fiber-reinforced one; another law (a shell, a tether network on a tet mesh) plugs in here.
+class ElasticStructure {
+ public:
+  virtual ~ElasticStructure() = default;
+  virtual Eigen::Index node_count() const = 0;
+  /// Reference positions N x 3 [m], tets M x 4, reference volumes V_e [m^3].
+  virtual const geom::Points3& reference() const = 0;
+  virtual const geom::Tets& tets() const = 0;
+  virtual const Eigen::VectorXd& reference_volumes() const = 0;
+  /// Elastic energy [J] at x (+infinity with an inverted element).
+  virtual double energy(const geom::Points3& x) const = 0;
+  /// Nodal forces f = -dE/dx [N] at x (N x 3, resized); returns the inverted element count.
+  virtual Eigen::Index forces(const geom::Points3& x, geom::Points3& f) = 0;
+  /// Per-element det F and fiber stretch (0 where an element has no fiber), M entries each.
+  virtual void element_measures(const geom::Points3& x, Eigen::VectorXd& J, Eigen::VectorXd& fiber_stretch) const = 0;
+  /// max over elements of the longitudinal wave modulus [Pa] (for the fiber law
+  /// kappa + 2 C + C'/lambda_e^2): the structure's wave speed is sqrt(modulus / rho).
+  virtual double max_wave_modulus() const = 0;
+};
+
+class ElasticModel final : public ElasticStructure {
  public:
   /// reference: N x 3 [m]; tets: M x 4 positively oriented; fiber: M x 3 (unit, or zero rows
   /// where materials[e].fiber_modulus is 0); materials: M entries. Fiber rest lengths start at 1.
@@ -26,12 +49,12 @@ class ElasticModel {
   ElasticModel(const geom::Points3& reference, const geom::Tets& tets, const geom::Points3& fiber,
                std::vector<ElementMaterial> materials);
 
-  Eigen::Index node_count() const { return reference_.rows(); }
+  Eigen::Index node_count() const override { return reference_.rows(); }
   Eigen::Index element_count() const { return tets_.rows(); }
-  const geom::Points3& reference() const { return reference_; }
-  const geom::Tets& tets() const { return tets_; }
+  const geom::Points3& reference() const override { return reference_; }
+  const geom::Tets& tets() const override { return tets_; }
   /// Reference volumes V_e [m^3], M entries.
-  const Eigen::VectorXd& reference_volumes() const { return volume_; }
+  const Eigen::VectorXd& reference_volumes() const override { return volume_; }
   /// Per-element material constants, M entries.
   const std::vector<ElementMaterial>& materials() const { return material_; }
   /// Fiber rest lengths lambda_e (dimensionless), M entries.
@@ -43,14 +66,17 @@ class ElasticModel {
   Eigen::Matrix3d deformation_gradient(const geom::Points3& x, Eigen::Index e) const;
 
   /// Total elastic energy [J] at x; +infinity if any element has det F <= 0.
-  double energy(const geom::Points3& x) const;
+  double energy(const geom::Points3& x) const override;
 
   /// Nodal elastic forces f = -dE/dx [N] (N x 3, resized if needed). Inverted elements
   /// (det F <= 0) contribute nothing; returns their number.
-  Eigen::Index forces(const geom::Points3& x, geom::Points3& f);
+  Eigen::Index forces(const geom::Points3& x, geom::Points3& f) override;
 
   /// Per-element det F and fiber stretch |F a| (0 for matrix-only cells), M entries each.
-  void element_measures(const geom::Points3& x, Eigen::VectorXd& J, Eigen::VectorXd& fiber_stretch) const;
+  void element_measures(const geom::Points3& x, Eigen::VectorXd& J, Eigen::VectorXd& fiber_stretch) const override;
+
+  /// kappa + 2 C + C'/lambda_e^2 maximised over the elements [Pa].
+  double max_wave_modulus() const override;
 
   /// Appends the Hessian d^2E/dx^2 at x as triplets (row/col = 3 node + component), 144 per
   /// element. Requires det F > 0 in every element.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "libgeom/core/atomic_file.hpp"
+
 namespace gisim::solver {
 
 namespace {
@@ -19,10 +21,9 @@ constexpr std::int64_t kVersion = 2;
 void write_structure_checkpoint(const std::string& path, const geom::Points3& x, const geom::Points3& u,
                                 const std::vector<double>& accumulators) {
   if (x.rows() != u.rows()) throw std::invalid_argument("write_structure_checkpoint: x and u need the same rows");
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  core::write_atomically(
+      path,
+      [&](std::ostream& out) {
     const std::int64_t n = x.rows();
     out.write(kMagic, sizeof kMagic);
     out.write(reinterpret_cast<const char*>(&kVersion), sizeof kVersion);
@@ -32,12 +33,8 @@ void write_structure_checkpoint(const std::string& path, const geom::Points3& x,
     const std::int64_t extra = static_cast<std::int64_t>(accumulators.size());
     out.write(reinterpret_cast<const char*>(&extra), sizeof extra);
     out.write(reinterpret_cast<const char*>(accumulators.data()), static_cast<std::streamsize>(sizeof(double) * accumulators.size()));
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
-  }
+      },
+      core::Durability::Fsync);
 }
 
 void read_structure_checkpoint(const std::string& path, Eigen::Index node_count, geom::Points3& x, geom::Points3& u,

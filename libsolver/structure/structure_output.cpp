@@ -13,7 +13,7 @@
 
 #include <stdexcept>
 
-#include "libgeom/io/vtk_xml_file.hpp"
+#include "libsolver/io/vtk_output.hpp"
 
 namespace gisim::solver {
 
@@ -81,7 +81,7 @@ void write_structure_vtu(const std::string& path, const StructureFrame& f) {
 
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
   writer->SetInputData(grid);
-  geom::write_vtk_xml_atomically(writer, path);
+  write_vtk_xml(writer, path);
 }
 
 }  // namespace gisim::solver

@@ -1,5 +1,5 @@
 # Solver verification tests: small grids, each compares with an outside number.
-foreach(name convergence rest_state rayleigh_taylor levelset drop case_io boundaries output peristalsis_report)
+foreach(name convergence rest_state rayleigh_taylor levelset drop case_io boundaries output peristalsis_report force_source)
   add_executable(test_solver_${name} test_${name}.cpp)
   target_link_libraries(test_solver_${name} PRIVATE gisim_solver GTest::gtest_main)
   target_compile_definitions(test_solver_${name} PRIVATE

@@ -60,7 +60,7 @@ double manufactured_error(int n, double rho_in, double rho_out, double mu_in, do
   auto exact = [](double t) -> FaceFn {
     return [=](int c, const std::array<double, 3>& x) { return c == 0 ? std::cos(t) * std::sin(x[1]) : 0.0; };
   };
-  solver.set_body_force_function([&](double t, FaceField& f) {
+  const FunctionForce force([&](double t, FaceField& f) {
     const Grid& g = p.grid;
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < g.n[2]; ++k)
@@ -76,9 +76,10 @@ double manufactured_error(int n, double rho_in, double rho_out, double mu_in, do
             double value = 0;
             if (c == 0) value = rho * U_t + std::cos(x[0]) * std::sin(x[1]) * std::sin(t) - (mu_y * U_y + mu * U_yy);
             if (c == 1) value = std::sin(x[0]) * std::cos(x[1]) * std::sin(t) - mu_x * U_y;
-            f.c[c][g.index(i, j, k)] = value;
+            f.c[c][g.index(i, j, k)] += value;
           }
   });
+  solver.add_force_source(force);
   const Grid& g = p.grid;
   for (int k = -kGhost; k <= g.n[2] + kGhost; ++k)
     for (int j = -kGhost; j <= g.n[1] + kGhost; ++j)

@@ -1,0 +1,52 @@
+#pragma once
+// The declared columns of the run's CSV files: the run's writers (run/simulation.cpp,
+// run/immersed_structure.cpp) and the readers (analysis/peristalsis_report.cpp, tests) name
+// a column through these, so a renamed column cannot silently break a report.
+#include <string>
+
+namespace gisim::solver::columns {
+
+struct Name {
+  const char* name;  ///< header text (the unit is part of it)
+  const char* unit;  ///< SI unit; "1" dimensionless, "" a count or text
+};
+
+// diagnostics.csv, every run.
+inline constexpr Name step{"step", ""};
+inline constexpr Name time{"t_s", "s"};
+inline constexpr Name dt{"dt_s", "s"};
+inline constexpr Name dt_limit{"dt_limit", ""};
+inline constexpr Name kinetic_energy{"kinetic_energy_J", "J"};
+inline constexpr Name max_speed{"max_speed_m_s", "m/s"};
+inline constexpr Name max_divergence{"max_div_1_s", "1/s"};
+inline constexpr Name inside_volume{"inside_volume_m3", "m^3"};
+inline constexpr Name inside_centroid[3] = {{"inside_centroid_x_m", "m"}, {"inside_centroid_y_m", "m"}, {"inside_centroid_z_m", "m"}};
+inline constexpr Name outside_volume{"outside_volume_m3", "m^3"};
+inline constexpr Name outside_centroid[3] = {{"outside_centroid_x_m", "m"}, {"outside_centroid_y_m", "m"}, {"outside_centroid_z_m", "m"}};
+inline constexpr Name poisson_iterations{"poisson_iterations", ""};
+inline constexpr Name poisson_residual{"poisson_relative_residual", "1"};
+inline constexpr Name wall{"wall_s", "s"};
+
+// diagnostics.csv, an immersed structure's part.
+inline constexpr Name cavity_volume{"cavity_volume_m3", "m^3"};
+inline constexpr Name outflow_rate{"outflow_rate_m3_s", "m^3/s"};
+inline constexpr Name outflow{"outflow_m3", "m^3"};
+inline constexpr Name structure_kinetic_energy{"structure_kinetic_energy_J", "J"};
+inline constexpr Name elastic_energy{"elastic_energy_J", "J"};
+inline constexpr Name structure_max_speed{"structure_max_speed_m_s", "m/s"};
+inline constexpr Name min_J{"min_J", "1"};
+inline constexpr Name inverted_elements{"inverted_elements", ""};
+inline constexpr Name interaction_points{"interaction_points", ""};
+
+// sections.csv: step, t_s, then four columns per plane.
+inline std::string section_area(int plane) { return "area_" + std::to_string(plane) + "_m2"; }
+inline std::string section_axial_mean(int plane) { return "axial_mean_" + std::to_string(plane) + "_m_s"; }
+inline std::string section_axial_min(int plane) { return "axial_min_" + std::to_string(plane) + "_m_s"; }
+inline std::string section_axial_max(int plane) { return "axial_max_" + std::to_string(plane) + "_m_s"; }
+inline constexpr const char* section_area_prefix = "area_";
+inline constexpr const char* section_area_suffix = "_m2";
+
+// midplane_frames.csv.
+inline constexpr Name frame_file{"file", ""};
+
+}  // namespace gisim::solver::columns
