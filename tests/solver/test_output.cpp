@@ -13,8 +13,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "libsolver/case/case.hpp"
+#include "libsolver/io/csv_table.hpp"
 #include "libsolver/run/simulation.hpp"
 
 using namespace gisim;
@@ -74,4 +76,34 @@ TEST(Output, FieldsSurfaceAndSliceReadBackInVtk) {
   const std::string text((std::istreambuf_iterator<char>(pvd)), {});
   EXPECT_NE(text.find("file=\"fields_000002.vti\""), std::string::npos) << text;
   fs::remove_all(dir);
+}
+
+// A restarted run's CSV keeps the header and the complete rows up to the restart step; a last
+// row cut short when the run was killed (no newline) never survives, whatever its step.
+TEST(Output, CsvTableRestartDropsLaterAndPartialRows) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "gisim_csv_table_test.csv";
+  std::ofstream(path) << "step,value_m\n0,1.5\n1,2.5\n2,3.5\n3,4.";
+  long step = 7;
+  CsvTable table(path.string(), {{"step", "", [&](std::ostream& o) { o << step; }},
+                                 {"value_m", "m", [](std::ostream& o) { o << 0.25; }}});
+  EXPECT_EQ(table.header(), "step,value_m");
+  table.open(true, 5);
+  table.write_row();
+  table.flush();
+  std::ifstream in(path);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(text, "step,value_m\n0,1.5\n1,2.5\n2,3.5\n7,0.25\n");
+
+  CsvTable again(path.string(), table.columns());
+  again.open(true, 1);
+  again.flush();
+  std::ifstream in2(path);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in2), std::istreambuf_iterator<char>()), "step,value_m\n0,1.5\n1,2.5\n");
+  // A fresh run writes only the header.
+  CsvTable fresh(path.string(), table.columns());
+  fresh.open(false, 0);
+  fresh.flush();
+  std::ifstream in3(path);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in3), std::istreambuf_iterator<char>()), "step,value_m\n");
+  std::filesystem::remove(path);
 }
