@@ -46,7 +46,7 @@ struct IBFEStepReport {
 struct IBFETimes {
   double structure_forces = 0;  ///< elastic forces (and the external load)
   double coupling = 0;          ///< projections, point placement, spreading, interpolation
-  double fluid = 0;             ///< the flow solver's step
+  double fluid = 0;             ///< the flow solver's step (inside step(); a run with several bodies times it itself)
 };
 
 /// average = (a + b) / 2 entry by entry (the midpoint fluid velocity of a step).

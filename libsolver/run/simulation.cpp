@@ -42,10 +42,6 @@ std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std:
   return (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
 }
 
-std::string structure_checkpoint_path(const std::string& fluid_checkpoint) {
-  return body_checkpoint_path(fluid_checkpoint, "structure");
-}
-
 OutputSchedule::OutputSchedule(double interval, double start_time) : interval_(interval) {
   written(start_time);
 }
@@ -140,7 +136,14 @@ Simulation::Simulation(const Case& c, const RunOptions& options)
   }
 }
 
-Simulation::~Simulation() = default;
+Simulation::~Simulation() {
+  for (const auto& f : force_sources_) fluid_->remove_force_source(*f);
+}
+
+void Simulation::add_force_source(std::unique_ptr<ForceSource> source) {
+  fluid_->add_force_source(*source);
+  force_sources_.push_back(std::move(source));
+}
 
 void Simulation::add_body(std::unique_ptr<ImmersedBody> body) {
   for (const auto& b : bodies_)

@@ -53,8 +53,6 @@ void set_initial_state(const Case& c, FlowSolver& solver);
 
 /// The checkpoint of body `name` that belongs to a fluid checkpoint: "<stem>_<name><ext>" beside it.
 std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std::string& name);
-/// The case structure's: body_checkpoint_path(fluid_checkpoint, "structure").
-std::string structure_checkpoint_path(const std::string& fluid_checkpoint);
 
 /// One step's outcome.
 struct StepResult {
@@ -107,6 +105,9 @@ class Simulation {
   /// are prefixed with "<name>_". Throws std::invalid_argument on a repeated name.
   void add_body(std::unique_ptr<ImmersedBody> body);
   const std::vector<std::unique_ptr<ImmersedBody>>& bodies() const { return bodies_; }
+  /// Adds a force on the fluid that belongs to no body (a tether field, surface tension),
+  /// kept and registered with fluid() for the simulation's lifetime.
+  void add_force_source(std::unique_ptr<ForceSource> source);
 
   /// Runs start(), steps until finished() (or a stop request: checkpoint and stop), and finish().
   RunSummary run();
@@ -137,6 +138,7 @@ class Simulation {
   core::Progress progress_;
   std::unique_ptr<FlowSolver> fluid_;
   std::vector<std::unique_ptr<ImmersedBody>> bodies_;
+  std::vector<std::unique_ptr<ForceSource>> force_sources_;
   std::vector<std::unique_ptr<CsvTable>> tables_;  ///< diagnostics.csv first
   std::unique_ptr<CsvTable> frames_table_;         ///< midplane_frames.csv
   std::vector<PvdEntry> field_entries_, surface_entries_;
