@@ -46,7 +46,7 @@ double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::ste
 
 void IBFECoupling::set_pressure_load(const PressureLoad* load) { load_ = load ? *load : PressureLoad{}; }
 
-void IBFECoupling::add_force_density(double, FaceField& f) const {
+void IBFECoupling::add_force_density(double, const FaceField&, FaceField& f) const {
   const Grid& g = fluid_.grid();
   for (int c = 0; c < 3; ++c) {
     double* out = f.c[c].data();

@@ -83,7 +83,7 @@ class IBFECoupling : public ForceSource {
   IBFEStepReport move(double dt, const FaceField& average);
 
   /// ForceSource: adds the spread force density [N/m^3] of the last spread_midpoint_force.
-  void add_force_density(double t, FaceField& f) const override;
+  void add_force_density(double t, const FaceField& density, FaceField& f) const override;
   bool varies_within_step() const override { return false; }
 
   /// Optional external load: a pressure on boundary triangles (oriented out of the solid),

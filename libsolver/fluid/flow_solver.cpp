@@ -189,9 +189,9 @@ void FlowSolver::remove_force_source(const ForceSource& source) {
   force_sources_.erase(std::remove(force_sources_.begin(), force_sources_.end(), &source), force_sources_.end());
 }
 
-void FlowSolver::sum_force_sources(double t) {
+void FlowSolver::sum_force_sources(double t, const FaceField& rho) {
   for (auto& c : body_force_.c) std::fill(c.begin(), c.end(), 0.0);
-  for (const ForceSource* f : force_sources_) f->add_force_density(t, body_force_);
+  for (const ForceSource* f : force_sources_) f->add_force_density(t, rho, body_force_);
 }
 
 StepReport FlowSolver::step(double dt) {
@@ -234,7 +234,7 @@ StepReport FlowSolver::step(double dt) {
       const double* up = s.previous_velocity.c[c].data();
       for_each_entry(g, [&](std::ptrdiff_t i) { a[i] = un[i] + e * (un[i] - up[i]); });
     }
-    if (stage == 0 || varying_force) sum_force_sources(stage_time[stage]);
+    if (stage == 0 || varying_force) sum_force_sources(stage_time[stage], rho_);
     cell_viscosity(s.level_set, mu_);
     convective_rhs(g, unknowns_, advect_, rho_, u_stage_, flux_a_, flux_b_, rhs_rho_, rhs_m_);
     add_viscous_force(g, unknowns_, u_stage_, mu_, rhs_m_);
@@ -319,7 +319,7 @@ PoissonStats FlowSolver::initialise_pressure() {
   const Grid& g = par_.grid;
   const Boundaries& bc = par_.boundaries;
   face_density(state_.level_set, rho_);
-  sum_force_sources(state_.time);
+  sum_force_sources(state_.time, rho_);
   for (int c = 0; c < 3; ++c) {
     double* force = rhs_m_.c[c].data();
     double* beta = rhs_rho_.c[c].data();

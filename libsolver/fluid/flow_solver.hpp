@@ -136,8 +136,8 @@ class FlowSolver {
   void cell_viscosity(const Field& phi, Field& mu) const;
   void check_state(const char* where) const;
   double max_divergence(const FaceField& u) const;
-  /// body_force_ = sum of the sources at time t.
-  void sum_force_sources(double t);
+  /// body_force_ = sum of the sources at time t with face density rho.
+  void sum_force_sources(double t, const FaceField& rho);
 
   FlowParameters par_;
   bool two_phase_ = true;  ///< the fluids differ in density or viscosity

@@ -15,8 +15,10 @@ class ForceSource {
   virtual ~ForceSource() = default;
 
   /// Adds this source's force density [N/m^3] at time t [s] onto the face values of f (f has
-  /// the grid's storage shape; only faces that are unknowns of the flow act on it).
-  virtual void add_force_density(double t, FaceField& f) const = 0;
+  /// the grid's storage shape; only faces that are unknowns of the flow act on it). density
+  /// [kg/m^3] is the face density the solver advances momentum with at that time (the RK
+  /// stage's transported density), so a body load rho a is exactly what gravity would add.
+  virtual void add_force_density(double t, const FaceField& density, FaceField& f) const = 0;
 
   /// False for a force held constant over a step (an immersed body spreads its midpoint force
   /// once before the fluid steps): the solver then asks once per step, not at every stage.
@@ -27,11 +29,12 @@ class ForceSource {
 /// solutions, tests, one-off loads).
 class FunctionForce final : public ForceSource {
  public:
-  explicit FunctionForce(std::function<void(double, FaceField&)> add) : add_(std::move(add)) {}
-  void add_force_density(double t, FaceField& f) const override { add_(t, f); }
+  using Add = std::function<void(double t, const FaceField& density, FaceField& f)>;
+  explicit FunctionForce(Add add) : add_(std::move(add)) {}
+  void add_force_density(double t, const FaceField& density, FaceField& f) const override { add_(t, density, f); }
 
  private:
-  std::function<void(double, FaceField&)> add_;
+  Add add_;
 };
 
 }  // namespace gisim::solver

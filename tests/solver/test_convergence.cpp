@@ -60,7 +60,7 @@ double manufactured_error(int n, double rho_in, double rho_out, double mu_in, do
   auto exact = [](double t) -> FaceFn {
     return [=](int c, const std::array<double, 3>& x) { return c == 0 ? std::cos(t) * std::sin(x[1]) : 0.0; };
   };
-  const FunctionForce force([&](double t, FaceField& f) {
+  const FunctionForce force([&](double t, const FaceField&, FaceField& f) {
     const Grid& g = p.grid;
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < g.n[2]; ++k)
