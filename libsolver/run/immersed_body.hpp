@@ -19,6 +19,12 @@
 
 namespace gisim::solver {
 
+/// What a body's move reports to the run (progress, the interaction-point total).
+struct BodyStepReport {
+  Eigen::Index interaction_points = 0;  ///< of this step's spread
+  double min_J = 1;                     ///< smallest det F at the new state (1 for a rigid body)
+};
+
 /// A per-step CSV file a body writes besides diagnostics.csv (the structure's sections.csv).
 struct BodyTable {
   std::string file;  ///< file name in the output directory
@@ -40,10 +46,11 @@ class ImmersedBody {
   virtual void spread_midpoint_force(double dt) = 0;
   /// Step part 3 after the fluid stepped: move with the average fluid velocity [m/s]. Throws
   /// std::runtime_error when the body breaks (inverted elements).
-  virtual IBFEStepReport move(double dt, const FaceField& average_fluid_velocity) = 0;
+  virtual BodyStepReport move(double dt, const FaceField& average_fluid_velocity) = 0;
   /// Interaction points of the last spread (the body's share of the coupling cost).
   virtual Eigen::Index interaction_points() const = 0;
-  /// Seconds in force evaluation and coupling (its mass solves included) since construction.
+  /// Seconds in force evaluation and coupling (its mass solves included) since construction;
+  /// its `fluid` entry is the run's to fill.
   virtual IBFETimes times() const = 0;
   virtual Eigen::Index node_count() const = 0;
   virtual Eigen::Index element_count() const = 0;

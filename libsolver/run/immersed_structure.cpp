@@ -46,7 +46,7 @@ void ImmersedStructure::spread_midpoint_force(double dt) {
   coupling_->spread_midpoint_force(dt);
 }
 
-IBFEStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid_velocity) {
+BodyStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid_velocity) {
   const IBFEStepReport report = coupling_->move(dt, average_fluid_velocity);
   interaction_points_ = report.interaction_points;
   health_ = {report.min_J, report.inverted};
@@ -55,7 +55,7 @@ IBFEStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid
                                           average_fluid_velocity, coupling_->interaction());
     outflow_volume_ += dt * outflow_rate_;
   }
-  return report;
+  return {report.interaction_points, report.min_J};
 }
 
 std::vector<CsvColumn> ImmersedStructure::diagnostics_columns() {

@@ -34,7 +34,7 @@ class ImmersedStructure final : public ImmersedBody {
   /// Rest lengths at t + dt/2, then the coupling's midpoint force.
   void spread_midpoint_force(double dt) override;
   /// The coupling's move, element health, and the outflow through the cavity caps over the step.
-  IBFEStepReport move(double dt, const FaceField& average_fluid_velocity) override;
+  BodyStepReport move(double dt, const FaceField& average_fluid_velocity) override;
   Eigen::Index interaction_points() const override { return interaction_points_; }
   IBFETimes times() const override { return coupling_->times(); }
   Eigen::Index node_count() const override { return mesh_.mesh.nodes.rows(); }

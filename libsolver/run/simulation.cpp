@@ -252,7 +252,7 @@ StepResult Simulation::step_fluid_and_bodies() {
   fluid_seconds_ += omp_get_wtime() - t0;
   average_face_fields(previous_velocity_, fluid_->state().velocity, average_velocity_);
   for (const auto& b : bodies_) {
-    const IBFEStepReport moved = b->move(r.dt, average_velocity_);
+    const BodyStepReport moved = b->move(r.dt, average_velocity_);
     r.min_J = std::min(r.min_J, moved.min_J);
     r.interaction_points += moved.interaction_points;
   }
