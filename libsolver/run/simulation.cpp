@@ -333,12 +333,25 @@ void Simulation::write_output() {
   }
   if (out.midplane) {
     std::snprintf(name, sizeof name, "midplane_%06ld.dat", step);
-    // The outline is the first body's: the frame format draws one structure.
-    static const geom::Points3 no_positions;
-    static const std::vector<StructureFace> no_faces;
-    const ImmersedBody* body = bodies_.empty() ? nullptr : bodies_.front().get();
-    write_midplane_frame((dir / name).string(), *fluid_, out.midplane_axis, out.midplane_position,
-                         body ? body->positions() : no_positions, body ? body->boundary() : no_faces);
+    if (bodies_.size() == 1) {
+      write_midplane_frame((dir / name).string(), *fluid_, out.midplane_axis, out.midplane_position,
+                           bodies_.front()->positions(), bodies_.front()->boundary());
+    } else {
+      // Every body's outline: their boundaries as one surface over the stacked positions.
+      outline_positions_.resize(0, 3);
+      outline_faces_.clear();
+      for (const auto& b : bodies_) {
+        const int offset = int(outline_positions_.rows());
+        outline_positions_.conservativeResize(offset + b->positions().rows(), 3);
+        outline_positions_.bottomRows(b->positions().rows()) = b->positions();
+        for (StructureFace f : b->boundary()) {
+          for (int& n : f.nodes) n += offset;
+          outline_faces_.push_back(f);
+        }
+      }
+      write_midplane_frame((dir / name).string(), *fluid_, out.midplane_axis, out.midplane_position, outline_positions_,
+                           outline_faces_);
+    }
     frame_name_ = name;
     frames_table_->write_row();
     frames_table_->flush();

@@ -150,6 +150,8 @@ class Simulation {
   Diagnostics row_diagnostics_;
   std::string frame_name_;  ///< the mid-plane frame the next frames row names
   FaceField previous_velocity_, average_velocity_;
+  geom::Points3 outline_positions_;          ///< several bodies' mid-plane outline
+  std::vector<StructureFace> outline_faces_;
   double fluid_seconds_ = 0, t_start_ = 0;
   RunSummary summary_;
 };

@@ -65,7 +65,7 @@ Case two_tube_case() {
     "initial": {"shape": {"type": "half_space", "point": [0, 0, 1], "normal": [0, 0, 1]}},
     "time": {"end": 0.04},
     "level_set": {"reinit_interval": 0},
-    "output": {"interval": 0.02},
+    "output": {"interval": 0.02, "midplane": {"axis": "y", "position": 0.0}},
     "structure": {"mesh": "tube_a.vtu", "activation": "activation.json", "sections": "tube_a_planes.json", "cfl": 0.9}
   })");
   return parse_case(j, (kDir / "case.json").string());
@@ -170,6 +170,19 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
   for (const char* f : {"structure.pvd", "tube_b.pvd", "structure_000000.vtu", "tube_b_000000.vtu", "run.pvd",
                         "checkpoint.bin", "checkpoint_structure.bin", "checkpoint_tube_b.bin", "run_summary.json"})
     EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
+  // The mid-plane frame outlines both tubes: wall cuts on both sides of x = 0.
+  {
+    std::ifstream frame(kDir / "whole" / "midplane_000000.dat");
+    int left = 0, right = 0;
+    for (std::string line; std::getline(frame, line);) {
+      std::istringstream ls(line);
+      std::vector<double> v;
+      for (double x; ls >> x;) v.push_back(x);
+      if (v.size() == 2) (v[0] < 0 ? left : right) += 1;  // outline points; velocity rows have 5
+    }
+    EXPECT_GT(left, 10);
+    EXPECT_EQ(left, right);
+  }
   const std::string run_pvd = bytes(kDir / "whole" / "run.pvd");
   EXPECT_NE(run_pvd.find("part=\"1\" file=\"structure_"), std::string::npos);
   EXPECT_NE(run_pvd.find("part=\"2\" file=\"tube_b_"), std::string::npos);
