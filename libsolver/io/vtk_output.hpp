@@ -38,7 +38,5 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 /// series k is written as part k, so ParaView opens them together as one multiblock dataset.
 void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series);
 
-/// Renames `tmp` onto `path` (atomic on one file system); throws on failure.
-void commit_file(const std::string& tmp, const std::string& path);
 
 }  // namespace gisim::solver

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "libgeom/io/vtk_xml_file.hpp"
+#include "libsolver/io/vtk_output.hpp"
 
 namespace gisim::solver {
 
