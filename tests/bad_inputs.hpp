@@ -50,13 +50,15 @@ inline std::string one_line_error(const ToolRun& r, const std::string& row) {
 inline void expect_field_error(const ToolRun& r, const std::string& row, const std::string& file,
                                const std::string& path, const std::string& allowed) {
   const std::string m = one_line_error(r, row);
-  EXPECT_TRUE(std::regex_match(m, std::regex("^" + regex_escape(file) + ": field '" + regex_escape(path) + "' = .+: .+$")))
+  EXPECT_TRUE(
+      std::regex_match(m, std::regex("^" + regex_escape(file) + ": field '" + regex_escape(path) + "' = .+: .+$")))
       << row << ": " << m;
   EXPECT_NE(m.find(allowed), std::string::npos) << row << ": '" << allowed << "' missing in: " << m;
 }
 
 /// A file-level error "FILE: WHAT" with WHAT matching `what` (a regex).
-inline void expect_file_error(const ToolRun& r, const std::string& row, const std::string& file, const std::string& what) {
+inline void expect_file_error(const ToolRun& r, const std::string& row, const std::string& file,
+                              const std::string& what) {
   const std::string m = one_line_error(r, row);
   EXPECT_TRUE(std::regex_match(m, std::regex("^" + regex_escape(file) + ": " + what + "$"))) << row << ": " << m;
 }

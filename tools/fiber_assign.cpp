@@ -44,9 +44,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out, "output folder")->required();
   app.add_option("--name", opt.name, "base name of the output files")->capture_default_str();
   app.add_flag("--glyphs", opt.glyphs, "also write <name>_lines.vtp (fiber glyphs) and <name>_guide_curves.vtp");
-  app.add_option("--glyph-length", opt.glyph_length, "length of a fiber glyph [m]")->capture_default_str()
+  app.add_option("--glyph-length", opt.glyph_length, "length of a fiber glyph [m]")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--threads", opt.threads, "OpenMP threads (0: OpenMP's default)")->capture_default_str()
+  app.add_option("--threads", opt.threads, "OpenMP threads (0: OpenMP's default)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", opt.quiet, "no progress messages on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -71,8 +73,8 @@ int main(int argc, char** argv) {
     const gisim::fiber::FiberParams params = gisim::fiber::read_fiber_params(opt.params);
     std::unique_ptr<gisim::fiber::GuideCurvesFile> guide_curves;
     if (!opt.guide_curves.empty())
-      guide_curves = std::make_unique<gisim::fiber::GuideCurvesFile>(
-          gisim::fiber::read_guide_curves_file(opt.guide_curves));
+      guide_curves =
+          std::make_unique<gisim::fiber::GuideCurvesFile>(gisim::fiber::read_guide_curves_file(opt.guide_curves));
     gisim::geom::prepare_output_folder(opt.out);
 
     // 3. Assign fibers and activation planes, and measure them.
@@ -98,8 +100,8 @@ int main(int argc, char** argv) {
     next(opt.name + ".vtu");
     gisim::fiber::write_fiber_mesh(staging.path(opt.name + ".vtu"), gisim::fiber::make_fiber_mesh(mesh, field));
     nlohmann::json report = gisim::fiber::fiber_report(field, planes, params);
-    report["inputs"] = {{"mesh", opt.mesh}, {"planes", opt.planes}, {"params", opt.params},
-                        {"guide_curves", opt.guide_curves}};
+    report["inputs"] = {
+        {"mesh", opt.mesh}, {"planes", opt.planes}, {"params", opt.params}, {"guide_curves", opt.guide_curves}};
     report["threads"] = omp_get_max_threads();  // what the assignment ran with
     report["seconds"] = {{"read", read_seconds}, {"assign", assign_seconds}};
     next(opt.name + "_report.json");

@@ -54,15 +54,21 @@ int main(int argc, char** argv) {
   run->add_option("case", case_path, "case file (JSON)")->required();
   run->add_option("--out", out_dir, "output directory (default: <case file name>_out in the working directory)");
   run->add_option("--restart", restart, "continue from this checkpoint file");
-  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "no progress or start-up echo on stderr");
   run->add_flag("--no-fields", no_fields, "skip .vti/.vtp output (benchmarks)");
   CLI::App* check = app.add_subcommand("check", "validate a case and print it with all defaults resolved");
   check->add_option("case", case_path, "case file (JSON)")->required();
   std::string run_dir, activation_path, report_dir;
-  CLI::App* report = app.add_subcommand("report", "check a finished peristalsis run against the paper's observations; write summary.md/json");
-  report->add_option("run", run_dir, "run folder (diagnostics.csv, sections.csv, run_summary.json)")->required()->check(CLI::ExistingDirectory);
-  report->add_option("--activation", activation_path, "the activation schedule the run used (JSON)")->required()->check(CLI::ExistingFile);
+  CLI::App* report = app.add_subcommand(
+      "report", "check a finished peristalsis run against the paper's observations; write summary.md/json");
+  report->add_option("run", run_dir, "run folder (diagnostics.csv, sections.csv, run_summary.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report->add_option("--activation", activation_path, "the activation schedule the run used (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
   try {
     app.parse(argc, argv);
@@ -78,7 +84,8 @@ int main(int argc, char** argv) {
       if (report_dir.empty()) report_dir = run_dir;
       std::filesystem::create_directories(report_dir);
       gisim::solver::write_peristalsis_summary(rep, report_dir);
-      std::printf("gisim report: %s/summary.md: observations %s\n", report_dir.c_str(), rep.pass() ? "all pass" : "NOT all pass");
+      std::printf("gisim report: %s/summary.md: observations %s\n", report_dir.c_str(),
+                  rep.pass() ? "all pass" : "NOT all pass");
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gisim: error: %s\n", e.what());
@@ -109,9 +116,9 @@ int main(int argc, char** argv) {
   const gisim::solver::Grid& g = c.flow.grid;
   if (!quiet) {
     std::fprintf(stderr, "[gisim] case %s\n%s\n", case_path.c_str(), gisim::solver::to_json(c).dump(2).c_str());
-    std::fprintf(stderr, "[gisim] out %s  restart %s  threads %d  fields %s  cells %dx%dx%d (h = %.4g m)\n", out_dir.c_str(),
-                 restart.empty() ? "(none)" : restart.c_str(), omp_get_max_threads(), no_fields ? "off" : "on", g.n[0],
-                 g.n[1], g.n[2], g.h);
+    std::fprintf(stderr, "[gisim] out %s  restart %s  threads %d  fields %s  cells %dx%dx%d (h = %.4g m)\n",
+                 out_dir.c_str(), restart.empty() ? "(none)" : restart.c_str(), omp_get_max_threads(),
+                 no_fields ? "off" : "on", g.n[0], g.n[1], g.n[2], g.h);
   }
 
   // 4. Run, checkpointing on SIGINT/SIGTERM.

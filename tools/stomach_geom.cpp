@@ -45,7 +45,8 @@ void print_table1(const char* title, const Table1Figures& t) {
 std::vector<std::string> overrides_from_file(const std::string& path) {
   const nlohmann::json j = gisim::core::load_json(path);
   if (!j.is_object())
-    throw gisim::core::InputError(gisim::core::field_message(path, "(root)", j, "a JSON object of \"KEY\": VALUE overrides"));
+    throw gisim::core::InputError(
+        gisim::core::field_message(path, "(root)", j, "a JSON object of \"KEY\": VALUE overrides"));
   std::vector<std::string> out;
   for (const auto& [key, value] : j.items()) out.push_back(key + "=" + value.dump());
   return out;
@@ -59,19 +60,25 @@ int main(int argc, char** argv) {
   CLI::App app{"stomach-geom: parametric stomach/esophagus model -> checked, measured tetrahedral mesh (SI units)"};
   app.add_option("--params", opt.params, "Parameter file (JSON, metres and radians)")->capture_default_str();
   app.add_option("--out", opt.out, "Output folder (created; files appear only when the whole run succeeds)");
-  app.add_option("--model", opt.model, "Which model: stomach (Example 1), esophagus, or combined (joined at the cardia)")
+  app.add_option("--model", opt.model,
+                 "Which model: stomach (Example 1), esophagus, or combined (joined at the cardia)")
       ->check(CLI::IsMember({"stomach", "esophagus", "combined"}))
       ->capture_default_str();
-  app.add_option("--mesh-size", opt.mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size")->check(CLI::PositiveNumber);
-  app.add_option("--set-file", opt.set_file, "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
+  app.add_option("--mesh-size", opt.mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--set-file", opt.set_file,
+                 "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
       ->check(CLI::ExistingFile);
-  app.add_option("--set", opt.overrides, "Override any parameter, KEY=VALUE with a dotted path, e.g. stomach.cm_thickness=0.003 (repeatable)");
+  app.add_option("--set", opt.overrides,
+                 "Override any parameter, KEY=VALUE with a dotted path, e.g. stomach.cm_thickness=0.003 (repeatable)");
   app.add_option("--surface-format", opt.surface_format, "Format of the exported surfaces")
       ->check(CLI::IsMember({"stl", "stl-ascii", "obj", "ply"}))
       ->capture_default_str();
   app.add_option("--name", opt.name, "Base name of the output files (default: the model name)");
-  app.add_option("--threads", opt.threads, "Threads for meshing and measuring (0: all cores)")->check(CLI::NonNegativeNumber);
-  app.add_flag("--design-only", opt.design_only, "Validate the parameters and print the design Table 1 figures; build and write nothing");
+  app.add_option("--threads", opt.threads, "Threads for meshing and measuring (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--design-only", opt.design_only,
+               "Validate the parameters and print the design Table 1 figures; build and write nothing");
   app.add_flag("--quiet", opt.quiet, "Print nothing but errors");
   CLI11_PARSE(app, argc, argv);
   remove_staging_folders_on_signal();
@@ -92,12 +99,13 @@ int main(int argc, char** argv) {
 
     // 3. Echo every resolved option.
     if (!opt.quiet)
-      std::printf("stomach-geom: params %s, model %s, mesh size %.4g m (pylorus x%.2f within %.3g m, esophagus %.4g m), "
-                  "%s, surfaces %s, out %s, name %s, threads %d%s%s\n",
-                  params.source.c_str(), opt.model.c_str(), params.mesh.size, params.mesh.pylorus_size_factor,
-                  params.mesh.pylorus_refinement_radius, params.mesh.esophagus_size, params.mesh.algorithm.c_str(),
-                  opt.surface_format.c_str(), opt.out.empty() ? "(none)" : opt.out.c_str(), opt.name.c_str(), opt.threads,
-                  opt.set_file.empty() ? "" : ", set-file ", opt.set_file.c_str());
+      std::printf(
+          "stomach-geom: params %s, model %s, mesh size %.4g m (pylorus x%.2f within %.3g m, esophagus %.4g m), "
+          "%s, surfaces %s, out %s, name %s, threads %d%s%s\n",
+          params.source.c_str(), opt.model.c_str(), params.mesh.size, params.mesh.pylorus_size_factor,
+          params.mesh.pylorus_refinement_radius, params.mesh.esophagus_size, params.mesh.algorithm.c_str(),
+          opt.surface_format.c_str(), opt.out.empty() ? "(none)" : opt.out.c_str(), opt.name.c_str(), opt.threads,
+          opt.set_file.empty() ? "" : ", set-file ", opt.set_file.c_str());
     if (opt.design_only) {
       if (!opt.quiet)
         print_table1("design figures (construction curves, no mesh):",

@@ -10,12 +10,12 @@
 namespace gisim::fiber {
 
 struct ActivationBands {
-  Eigen::VectorXi plane;           // M: 1-based plane index, 0 = none
-  Eigen::VectorXd distance;        // M: signed distance to that plane along its normal [m], 0 if none
+  Eigen::VectorXi plane;             // M: 1-based plane index, 0 = none
+  Eigen::VectorXd distance;          // M: signed distance to that plane along its normal [m], 0 if none
   std::vector<long> plane_elements;  // N planes: elements owned by each plane
-  long elements_in_two_bands = 0;  // elements inside the bands of two or more planes
-  int overlap_element = -1;        // one such element (for messages), -1 if none
-  int overlap_planes[2] = {0, 0};  // two planes whose bands hold it
+  long elements_in_two_bands = 0;    // elements inside the bands of two or more planes
+  int overlap_element = -1;          // one such element (for messages), -1 if none
+  int overlap_planes[2] = {0, 0};    // two planes whose bands hold it
 };
 
 /// Band membership of the listed elements (others get plane 0).

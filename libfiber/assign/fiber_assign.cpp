@@ -42,9 +42,9 @@ void check_layers(const FiberInputs& in) {
   const auto& required = params.required_layers.at(in.planes->model);
   for (const auto& name : required)
     if (mesh.region_index(name) < 0)
-      throw std::runtime_error(in.mesh_path + ": layer '" + name + "' is missing; model '" + in.planes->model +
-                               "' (" + in.planes_path + ") needs layers " + join(required) + " (" +
-                               in.params_path + " field 'required_layers." + in.planes->model +
+      throw std::runtime_error(in.mesh_path + ": layer '" + name + "' is missing; model '" + in.planes->model + "' (" +
+                               in.planes_path + ") needs layers " + join(required) + " (" + in.params_path +
+                               " field 'required_layers." + in.planes->model +
                                "'); the mesh has: " + join(mesh.region_names));
 }
 
@@ -91,8 +91,7 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
     if (rule.kind == FiberKind::none) continue;
     // In space order, so each nearest-point search can start from the previous element's answer.
     const std::vector<int> elements = spatial_order(out.centroids, elements_of_region(mesh, static_cast<int>(r)));
-    progress(to_string(rule.kind) + " fibers of layer " + name + " (" + std::to_string(elements.size()) +
-             " elements)");
+    progress(to_string(rule.kind) + " fibers of layer " + name + " (" + std::to_string(elements.size()) + " elements)");
     const std::string who = "layer '" + name + "' in " + in.params_path;
     for (int e : elements) out.fiber_kind(e) = static_cast<int>(rule.kind);
 
@@ -100,7 +99,8 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
       if (!planes.esophagus)
         throw std::runtime_error(in.params_path + ": field 'layers." + name +
                                  ".method' = \"esophagus_axis\": needs the 'esophagus' block of the planes file, "
-                                 "which " + in.planes_path + " (model '" + planes.model + "') does not have");
+                                 "which " +
+                                 in.planes_path + " (model '" + planes.model + "') does not have");
       layer_fallbacks[r] = assign_esophagus_fibers(out.centroids, elements, *planes.esophagus, rule.kind, out.fiber);
       for (int e : elements) axes.row(e) = planes.esophagus->direction.transpose();
       continue;
@@ -108,8 +108,8 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
 
     const SurfaceLocator wall(mesh.nodes, surface_triangles(mesh, rule.surfaces, in.mesh_path, who));
     if (rule.method == FiberMethod::plane_projection) {
-      layer_fallbacks[r] = assign_circular_fibers(out.centroids, elements, axes, centerline_points, wall, out.fiber,
-                                                  wall_normals);
+      layer_fallbacks[r] =
+          assign_circular_fibers(out.centroids, elements, axes, centerline_points, wall, out.fiber, wall_normals);
       continue;
     }
 
@@ -123,8 +123,7 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
           surface_triangles(mesh, {gp.surface}, in.mesh_path, "guide_curves.surface in " + in.params_path);
       const SurfaceLocator surface(mesh.nodes, guide_surface);
       const SurfaceRayCaster rays(mesh.nodes, guide_surface);
-      progress("guide curves: " + std::to_string(in.guide_curves->curves.size()) + " splines on surface " +
-               gp.surface);
+      progress("guide curves: " + std::to_string(in.guide_curves->curves.size()) + " splines on surface " + gp.surface);
       out.guide_curves = build_guide_curves(*in.guide_curves, planes, in.planes_path, centerline, surface, rays,
                                             gp.surface, gp.sample_spacing, gp.max_control_point_offset);
     }
@@ -137,9 +136,8 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
       throw std::runtime_error(in.guide_curves->path + ": the guide curves do not cover layer '" + name +
                                "': element " + std::to_string(stats.farthest_element) + " at (" + num(c(0)) + ", " +
                                num(c(1)) + ", " + num(c(2)) + ") is " + num(stats.max_curve_distance) +
-                               " m from the nearest curve; allowed " +
-                               num(params.guide_curves.max_element_distance) + " m (" + in.params_path +
-                               " field 'guide_curves.max_element_distance')");
+                               " m from the nearest curve; allowed " + num(params.guide_curves.max_element_distance) +
+                               " m (" + in.params_path + " field 'guide_curves.max_element_distance')");
     }
   }
 
@@ -151,15 +149,16 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
     const std::vector<int> e = elements_of_region(mesh, r);
     activated.insert(activated.end(), e.begin(), e.end());
   }
-  out.activation = assign_activation_planes(out.centroids, activated, planes.planes,
-                                            params.activation.band_half_width, params.activation.section_margin);
+  out.activation = assign_activation_planes(out.centroids, activated, planes.planes, params.activation.band_half_width,
+                                            params.activation.section_margin);
   if (out.activation.elements_in_two_bands > 0)
-    throw std::runtime_error(in.params_path + ": field 'activation.band_half_width' = " +
-                             num(params.activation.band_half_width) + ": the bands of planes " +
-                             std::to_string(out.activation.overlap_planes[0]) + " and " +
+    throw std::runtime_error(in.params_path +
+                             ": field 'activation.band_half_width' = " + num(params.activation.band_half_width) +
+                             ": the bands of planes " + std::to_string(out.activation.overlap_planes[0]) + " and " +
                              std::to_string(out.activation.overlap_planes[1]) + " overlap (element " +
                              std::to_string(out.activation.overlap_element) + " and " +
-                             std::to_string(out.activation.elements_in_two_bands - 1) + " more in two bands); allowed: a width that keeps every element in at most one band");
+                             std::to_string(out.activation.elements_in_two_bands - 1) +
+                             " more in two bands); allowed: a width that keeps every element in at most one band");
   for (std::size_t k = 0; k < planes.planes.size(); ++k)
     if (out.activation.plane_elements[k] == 0)
       throw std::runtime_error(in.planes_path + ": field 'planes[" + std::to_string(k) +

@@ -28,13 +28,13 @@ struct FiberInputs {
 };
 
 struct FiberField {
-  geom::Points3 fiber;              // M x 3 unit; zero rows for matrix-only elements
-  Eigen::VectorXi fiber_kind;       // M: 0 none, 1 circular, 2 longitudinal
-  ActivationBands activation;       // plane (M, 0 none), distance (M) [m], per-plane counts
-  Eigen::VectorXd arc_length;       // M: centerline arc length of the centroid's projection [m]
-  geom::Points3 centroids;          // M x 3 [m]
+  geom::Points3 fiber;         // M x 3 unit; zero rows for matrix-only elements
+  Eigen::VectorXi fiber_kind;  // M: 0 none, 1 circular, 2 longitudinal
+  ActivationBands activation;  // plane (M, 0 none), distance (M) [m], per-plane counts
+  Eigen::VectorXd arc_length;  // M: centerline arc length of the centroid's projection [m]
+  geom::Points3 centroids;     // M x 3 [m]
   std::vector<GuideCurve> guide_curves;
-  std::vector<LayerQuality> quality;  // one per mesh region
+  std::vector<LayerQuality> quality;      // one per mesh region
   double max_guide_curve_distance = 0.0;  // [m], LM centroids to their nearest curve
 };
 

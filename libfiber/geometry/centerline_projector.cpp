@@ -39,7 +39,8 @@ struct CenterlineProjector::Impl {
   }
 };
 
-CenterlineProjector::CenterlineProjector(const geom::Centerline& centerline) : impl_(std::make_unique<Impl>(centerline)) {}
+CenterlineProjector::CenterlineProjector(const geom::Centerline& centerline)
+    : impl_(std::make_unique<Impl>(centerline)) {}
 CenterlineProjector::~CenterlineProjector() = default;
 
 CenterlinePoint CenterlineProjector::project(const Eigen::Vector3d& p) const {
@@ -54,13 +55,13 @@ CenterlinePoint CenterlineProjector::project(const Eigen::Vector3d& p) const {
 CenterlinePoint CenterlineProjector::at(double s) const {
   const Eigen::VectorXd& arc = impl_->centerline.s;
   s = std::clamp(s, arc(0), arc(arc.size() - 1));
-  const long i = std::min<long>(std::upper_bound(arc.data(), arc.data() + arc.size(), s) - arc.data() - 1,
-                                arc.size() - 2);
+  const long i =
+      std::min<long>(std::upper_bound(arc.data(), arc.data() + arc.size(), s) - arc.data() - 1, arc.size() - 2);
   return impl_->on_segment(i, (s - arc(i)) / (arc(i + 1) - arc(i)));
 }
 
-void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
-                     Eigen::Vector3d& major, Eigen::Vector3d& minor) {
+void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent, Eigen::Vector3d& major,
+                     Eigen::Vector3d& minor) {
   const auto& p = planes.planes;
   Eigen::Vector3d m;
   if (s <= p.front().arc_length) {

@@ -10,9 +10,9 @@
 namespace gisim::fiber {
 
 struct CenterlinePoint {
-  double s = 0.0;               // arc length of the projection [m]
-  Eigen::Vector3d point;        // projection on the centerline [m]
-  Eigen::Vector3d tangent;      // unit tangent there, interpolated between samples
+  double s = 0.0;           // arc length of the projection [m]
+  Eigen::Vector3d point;    // projection on the centerline [m]
+  Eigen::Vector3d tangent;  // unit tangent there, interpolated between samples
 };
 
 class CenterlineProjector {
@@ -36,7 +36,7 @@ class CenterlineProjector {
 /// In-plane axes of the section normal to the centerline at arc length s: the planes' major axes
 /// interpolated linearly in arc length between the two planes around s (the first or last plane's
 /// axis outside them), made orthogonal to `tangent`. Outputs unit major and minor = tangent x major.
-void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent,
-                     Eigen::Vector3d& major, Eigen::Vector3d& minor);
+void section_axes_at(const geom::PlanesFile& planes, double s, const Eigen::Vector3d& tangent, Eigen::Vector3d& major,
+                     Eigen::Vector3d& minor);
 
 }  // namespace gisim::fiber

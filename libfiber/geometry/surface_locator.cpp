@@ -238,8 +238,7 @@ geom::Triangles surface_triangles(const geom::TetMesh& mesh, const std::vector<s
   long row = 0;
   for (long t = 0; t < mesh.tris.rows(); ++t)
     if (std::find(ids.begin(), ids.end(), mesh.tri_surface(t)) != ids.end()) out.row(row++) = mesh.tris.row(t);
-  if (count == 0)
-    throw std::runtime_error(mesh_path + ": surfaces needed by " + needed_by + " have no triangles");
+  if (count == 0) throw std::runtime_error(mesh_path + ": surfaces needed by " + needed_by + " have no triangles");
   return out;
 }
 

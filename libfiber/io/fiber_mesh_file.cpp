@@ -21,7 +21,9 @@ namespace names = fiber_mesh_fields;
 std::string cell(const char* name, Eigen::Index e) { return std::string(name) + "[" + std::to_string(e) + "]"; }
 
 // JSON numbers cannot hold inf or nan: spell them for the message.
-nlohmann::json number_json(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(std::to_string(x)); }
+nlohmann::json number_json(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(std::to_string(x));
+}
 
 void check_count(const std::string& source, const char* name, Eigen::Index rows, Eigen::Index m) {
   if (rows != m)
@@ -36,7 +38,8 @@ void check_finite(const std::string& source, const char* name, const Eigen::Vect
 }  // namespace
 
 FiberMesh make_fiber_mesh(const geom::TetMesh& mesh, const FiberField& field) {
-  return FiberMesh{mesh, field.fiber, field.fiber_kind, field.activation.plane, field.activation.distance, field.arc_length};
+  return FiberMesh{
+      mesh, field.fiber, field.fiber_kind, field.activation.plane, field.activation.distance, field.arc_length};
 }
 
 void check_fiber_mesh(const FiberMesh& f, const std::string& source) {
@@ -52,12 +55,14 @@ void check_fiber_mesh(const FiberMesh& f, const std::string& source) {
       fail(source, cell(names::kFiberKind, e), kind, "must be 0 (none), 1 (circular) or 2 (longitudinal)");
     const int plane = f.activation_plane(e);
     if (plane < 0 || plane > kMaxActivationPlane)
-      fail(source, cell(names::kActivationPlane, e), plane, "must be 0 (none) or a plane in 1.." + std::to_string(kMaxActivationPlane));
+      fail(source, cell(names::kActivationPlane, e), plane,
+           "must be 0 (none) or a plane in 1.." + std::to_string(kMaxActivationPlane));
     const Eigen::Vector3d a = f.fiber.row(e).transpose();
     const nlohmann::json a_json = {number_json(a.x()), number_json(a.y()), number_json(a.z())};
     if (!a.allFinite()) fail(source, cell(names::kFiber, e), a_json, "must be finite");
     if (kind > 0 && std::abs(a.norm() - 1) > 1e-6)
-      fail(source, cell(names::kFiber, e), a_json, "must be a unit vector (length 1 within 1e-6) where fiber_kind is " + std::to_string(kind));
+      fail(source, cell(names::kFiber, e), a_json,
+           "must be a unit vector (length 1 within 1e-6) where fiber_kind is " + std::to_string(kind));
     if (kind == 0 && a.norm() != 0) fail(source, cell(names::kFiber, e), a_json, "must be zero where fiber_kind is 0");
   }
   check_finite(source, names::kPlaneDistance, f.plane_distance);
@@ -93,7 +98,9 @@ FiberMesh read_fiber_mesh(const std::string& path) {
   };
   auto reals = [&](const char* name, Eigen::Index width) {
     const Eigen::MatrixXd* v = fields.find_real(name);
-    if (!v) fail(path, name, nlohmann::json(nlohmann::json::value_t::discarded), "required: a real cell array of width " + std::to_string(width));
+    if (!v)
+      fail(path, name, nlohmann::json(nlohmann::json::value_t::discarded),
+           "required: a real cell array of width " + std::to_string(width));
     if (v->cols() != width)
       fail(path, name, std::to_string(v->cols()) + " components", "must have " + std::to_string(width) + " per cell");
     return *v;

@@ -41,9 +41,12 @@ LayerRule read_layer_rule(JsonReader r) {
 
 std::string to_string(FiberKind kind) {
   switch (kind) {
-    case FiberKind::circular: return "circular";
-    case FiberKind::longitudinal: return "longitudinal";
-    case FiberKind::none: break;
+    case FiberKind::circular:
+      return "circular";
+    case FiberKind::longitudinal:
+      return "longitudinal";
+    case FiberKind::none:
+      break;
   }
   return "none";
 }

@@ -29,20 +29,20 @@ struct LayerRule {
 };
 
 struct ActivationParams {
-  double band_half_width = 0.0;   // an element belongs to a plane when |distance| <= this [m]
-  double section_margin = 0.0;    // ... and it lies within the plane's ellipse grown by this [m]
+  double band_half_width = 0.0;     // an element belongs to a plane when |distance| <= this [m]
+  double section_margin = 0.0;      // ... and it lies within the plane's ellipse grown by this [m]
   std::vector<std::string> layers;  // layers the planes activate
 };
 
 struct GuideCurveParams {
-  std::string surface;              // mesh surface the control points are projected onto
-  double sample_spacing = 0.0;      // arc-length spacing of the tangent samples [m]
+  std::string surface;                    // mesh surface the control points are projected onto
+  double sample_spacing = 0.0;            // arc-length spacing of the tangent samples [m]
   double max_control_point_offset = 0.0;  // explicit control points: farthest allowed from the surface [m]
   double max_element_distance = 0.0;      // farthest allowed LM element centroid from its nearest curve [m]
 };
 
 struct FiberParams {
-  std::map<std::string, LayerRule> layers;                       // by mesh region name
+  std::map<std::string, LayerRule> layers;                          // by mesh region name
   std::map<std::string, std::vector<std::string>> required_layers;  // by planes-file model
   ActivationParams activation;
   GuideCurveParams guide_curves;

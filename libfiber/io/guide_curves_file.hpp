@@ -18,9 +18,9 @@ namespace gisim::fiber {
 
 struct ControlPointSpec {
   enum class Kind { plane, arc_fraction, point } kind = Kind::plane;
-  int plane = 0;               // Kind::plane: 1-based plane index
-  double arc_fraction = 0.0;   // Kind::arc_fraction: in [0, 1]
-  double angle = 0.0;          // plane and arc_fraction: angle from the major axis [rad]
+  int plane = 0;                                    // Kind::plane: 1-based plane index
+  double arc_fraction = 0.0;                        // Kind::arc_fraction: in [0, 1]
+  double angle = 0.0;                               // plane and arc_fraction: angle from the major axis [rad]
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // Kind::point [m]
 };
 

@@ -22,8 +22,7 @@ std::string num(double v) {
 Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::string& field, const GuideCurvesFile& file,
                                     const geom::PlanesFile& planes, const std::string& planes_path,
                                     const CenterlineProjector& centerline, const SurfaceLocator& surface,
-                                    const SurfaceRayCaster& rays,
-                                    const std::string& surface_name, double max_offset) {
+                                    const SurfaceRayCaster& rays, const std::string& surface_name, double max_offset) {
   if (cp.kind == ControlPointSpec::Kind::point) {
     const SurfaceHit hit = surface.closest(cp.point);
     if (hit.distance > max_offset)
@@ -62,11 +61,10 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
 }  // namespace
 
 std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const geom::PlanesFile& planes,
-                                           const std::string& planes_path,
-                                           const CenterlineProjector& centerline,
+                                           const std::string& planes_path, const CenterlineProjector& centerline,
                                            const SurfaceLocator& surface, const SurfaceRayCaster& rays,
-                                           const std::string& surface_name,
-                                           double sample_spacing, double max_control_point_offset) {
+                                           const std::string& surface_name, double sample_spacing,
+                                           double max_control_point_offset) {
   std::vector<GuideCurve> curves;
   for (std::size_t c = 0; c < file.curves.size(); ++c) {
     const GuideCurveSpec& spec = file.curves[c];

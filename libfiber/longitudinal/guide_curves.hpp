@@ -31,10 +31,9 @@ struct GuideCurve {
 /// point is too far from it, two consecutive control points coincide, or a curve does not
 /// advance along the centerline.
 std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const geom::PlanesFile& planes,
-                                           const std::string& planes_path,
-                                           const CenterlineProjector& centerline,
+                                           const std::string& planes_path, const CenterlineProjector& centerline,
                                            const SurfaceLocator& surface, const SurfaceRayCaster& rays,
-                                           const std::string& surface_name,
-                                           double sample_spacing, double max_control_point_offset);
+                                           const std::string& surface_name, double sample_spacing,
+                                           double max_control_point_offset);
 
 }  // namespace gisim::fiber

@@ -40,7 +40,8 @@ struct LastQuery {
 
 CurvePoint closest_on(const CurveTree& ct, const Eigen::Vector3d& p, LastQuery& last) {
   const Kernel::Point_3 query(p(0), p(1), p(2));
-  last.hit = last.valid ? ct.tree.closest_point_and_primitive(query, last.hit) : ct.tree.closest_point_and_primitive(query);
+  last.hit =
+      last.valid ? ct.tree.closest_point_and_primitive(query, last.hit) : ct.tree.closest_point_and_primitive(query);
   const long i = last.hit.second - ct.segments.cbegin();
   const Eigen::Vector3d a = ct.curve->samples.row(i).transpose(), b = ct.curve->samples.row(i + 1).transpose();
   const Eigen::Vector3d closest(last.hit.first.x(), last.hit.first.y(), last.hit.first.z());

@@ -57,7 +57,8 @@ std::vector<LayerQuality> layer_quality(const geom::TetMesh& mesh, const std::ve
     if (n.norm() > 0.5) {
       angle(e, 2) = std::abs(90.0 - angle_abs_cos(fu, n));
       const Eigen::Vector3d in_wall = a - a.dot(n) * n;
-      if (kind == FiberKind::longitudinal && in_wall.norm() > 1e-6) angle(e, 1) = angle_abs_cos(fu, in_wall.normalized());
+      if (kind == FiberKind::longitudinal && in_wall.norm() > 1e-6)
+        angle(e, 1) = angle_abs_cos(fu, in_wall.normalized());
     }
     for (int k = 0; k < 4; ++k) {
       const int g = neighbours(e, k);

@@ -24,8 +24,8 @@ struct LayerQuality {
   std::string name;
   FiberKind kind = FiberKind::none;
   long elements = 0;
-  long with_fiber = 0;            // elements with |f| > 0.5
-  double unit_error_max = 0.0;    // max | |f| - 1 | over with_fiber elements
+  long with_fiber = 0;          // elements with |f| > 0.5
+  double unit_error_max = 0.0;  // max | |f| - 1 | over with_fiber elements
   /// circular: |90 - angle(f, axis)|; longitudinal: angle(f, axis) with |cos| (f ~ -f). The axis
   /// is the centerline tangent at the element's arc length (the esophagus axis for esophagus
   /// layers).
@@ -39,7 +39,7 @@ struct LayerQuality {
   AngleStats wall_normal_deviation;
   /// angle between the fibers of face-neighbouring elements of the layer, with |cos|.
   AngleStats neighbour_angle;
-  long fallbacks = 0;             // elements that needed a method's degenerate-case rule
+  long fallbacks = 0;  // elements that needed a method's degenerate-case rule
 };
 
 /// Per-layer figures. Inputs: region names/ids (mesh), kinds per region (`layer_kinds`), fibers

@@ -19,10 +19,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 /// 4x4 row-major affine map taking local (x, y, z) to origin + x*ex + y*ey + z*ez.
-std::vector<double> frame_transform(const Eigen::Vector3d& origin, const Eigen::Vector3d& ex,
-                                    const Eigen::Vector3d& ey, const Eigen::Vector3d& ez) {
+std::vector<double> frame_transform(const Eigen::Vector3d& origin, const Eigen::Vector3d& ex, const Eigen::Vector3d& ey,
+                                    const Eigen::Vector3d& ez) {
   return {ex.x(), ey.x(), ez.x(), origin.x(), ex.y(), ey.y(), ez.y(), origin.y(),
-          ex.z(), ey.z(), ez.z(), origin.z(), 0, 0, 0, 1};
+          ex.z(), ey.z(), ez.z(), origin.z(), 0,      0,      0,      1};
 }
 
 /// How far a shell's section reaches beyond the cavity's section, per side of the plane.
@@ -38,7 +38,8 @@ SectionOffset offset_for_thickness(const StomachLayout& layout, const SectionPla
   const double h = 1e-4;
   const double da = (layout.semi_major(s + h) - layout.semi_major(s - h)) / (2 * h);
   const double db = (layout.semi_minor(s + h) - layout.semi_minor(s - h)) / (2 * h);
-  const double kappa = layout.centerline().curvature(std::max(s - layout.cap_depth(), 0.0));  // > 0: turns toward the lesser side
+  const double kappa =
+      layout.centerline().curvature(std::max(s - layout.cap_depth(), 0.0));  // > 0: turns toward the lesser side
   const double a = plane.semi_major;
   SectionOffset o;
   if (plane.index == 1) {  // (interpolated sections have index 0)
@@ -70,8 +71,10 @@ SectionOffset offset_for_thickness(const StomachLayout& layout, const SectionPla
 int section_wire(const SectionPlane& plane, const SectionOffset& offset) {
   const double a = plane.semi_major + 0.5 * (offset.lesser + offset.greater), b = plane.semi_minor + offset.minor;
   const Eigen::Vector3d centre = plane.origin + 0.5 * (offset.greater - offset.lesser) * plane.major_axis;
-  const int curve = a > b * (1 + 1e-9) ? gmsh::model::occ::addEllipse(0, 0, 0, a, b) : gmsh::model::occ::addCircle(0, 0, 0, a);
-  gmsh::model::occ::affineTransform({{1, curve}}, frame_transform(centre, plane.major_axis, plane.minor_axis, plane.normal));
+  const int curve =
+      a > b * (1 + 1e-9) ? gmsh::model::occ::addEllipse(0, 0, 0, a, b) : gmsh::model::occ::addCircle(0, 0, 0, a);
+  gmsh::model::occ::affineTransform({{1, curve}},
+                                    frame_transform(centre, plane.major_axis, plane.minor_axis, plane.normal));
   return gmsh::model::occ::addWire({curve});
 }
 
@@ -128,9 +131,12 @@ std::vector<SectionPlane> loft_sections(const StomachLayout& layout) {
 /// The wall a shell adds over the cavity at a section: none, the CM, or CM + LM [m].
 double shell_thickness(const SectionPlane& section, Shell shell) {
   switch (shell) {
-    case Shell::cavity: return 0.0;
-    case Shell::cm_outer: return section.cm_thickness;
-    case Shell::lm_outer: return section.cm_thickness + section.lm_thickness;
+    case Shell::cavity:
+      return 0.0;
+    case Shell::cm_outer:
+      return section.cm_thickness;
+    case Shell::lm_outer:
+      return section.cm_thickness + section.lm_thickness;
   }
   return 0.0;
 }
@@ -162,9 +168,12 @@ ModelKind model_kind_from_string(const std::string& name) {
 
 std::string to_string(ModelKind kind) {
   switch (kind) {
-    case ModelKind::stomach: return "stomach";
-    case ModelKind::esophagus: return "esophagus";
-    case ModelKind::combined: return "combined";
+    case ModelKind::stomach:
+      return "stomach";
+    case ModelKind::esophagus:
+      return "esophagus";
+    case ModelKind::combined:
+      return "combined";
   }
   return "?";
 }
@@ -176,7 +185,8 @@ EsophagusFrame esophagus_frame(const StomachLayout& layout, const EsophagusParam
   f.origin = layout.dome_point(params.junction_angle);
   const Eigen::Vector3d lesser = -layout.plane(1).major_axis;
   const Eigen::Vector3d horizontal = Eigen::Vector3d(lesser.x() >= 0 ? 1.0 : -1.0, 0, 0);
-  f.direction = std::cos(params.axis_elevation) * horizontal + std::sin(params.axis_elevation) * Eigen::Vector3d::UnitZ();
+  f.direction =
+      std::cos(params.axis_elevation) * horizontal + std::sin(params.axis_elevation) * Eigen::Vector3d::UnitZ();
   f.outer_radius = params.lumen_radius;
   for (const auto& l : params.layers) f.outer_radius += l.thickness;
   return f;
@@ -201,7 +211,8 @@ int stomach_solid(const StomachLayout& layout, Shell shell) {
   gmsh::vectorpair fused;
   std::vector<gmsh::vectorpair> map;
   gmsh::model::occ::fuse({{3, loft_volume}}, {{3, cap}}, fused, map);
-  if (fused.size() != 1 || fused[0].first != 3) throw std::runtime_error("fusing the fundus dome with the loft did not give one solid");
+  if (fused.size() != 1 || fused[0].first != 3)
+    throw std::runtime_error("fusing the fundus dome with the loft did not give one solid");
   return fused[0].second;
 }
 
@@ -318,11 +329,16 @@ std::map<int, std::string> name_faces(const std::map<int, Piece>& pieces, const 
         name = region_names[kept_regions[0]] + "_" + region_names[kept_regions[1]] + "_interface";
     } else if (kept_regions.size() == 1) {
       const bool stomach_region = region_names[kept_regions[0]] == "CM" || region_names[kept_regions[0]] == "LM";
-      if (touches_fluid) name = stomach_region ? "cavity" : "esophagus_lumen";
-      else if (on_end) name = "duodenal_end";
-      else if (on_top) name = "esophagus_top";
-      else if (on_bottom) name = "esophagus_bottom";
-      else name = stomach_region ? "outer" : "esophagus_outer";
+      if (touches_fluid)
+        name = stomach_region ? "cavity" : "esophagus_lumen";
+      else if (on_end)
+        name = "duodenal_end";
+      else if (on_top)
+        name = "esophagus_top";
+      else if (on_bottom)
+        name = "esophagus_bottom";
+      else
+        name = stomach_region ? "outer" : "esophagus_outer";
     } else if (touches_fluid && (on_end || on_top || on_bottom)) {
       name = "cavity_end";
     }

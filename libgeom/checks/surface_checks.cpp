@@ -86,9 +86,7 @@ long count_non_manifold_vertices(long vertex_count, const Triangles& faces) {
     link.erase(std::unique(link.begin(), link.end()), link.end());
     parent.resize(link.size());
     std::iota(parent.begin(), parent.end(), 0);
-    auto local = [&](int u) {
-      return static_cast<int>(std::lower_bound(link.begin(), link.end(), u) - link.begin());
-    };
+    auto local = [&](int u) { return static_cast<int>(std::lower_bound(link.begin(), link.end(), u) - link.begin()); };
     long components = static_cast<long>(link.size());
     for (long i = first[v]; i < first[v + 1]; ++i) {
       const long f = incident[i] / 3;
@@ -152,8 +150,7 @@ SurfaceReport check_surface(const TriSurface& surface) {
 
   // Every PMP function below needs a Surface_mesh, which only an oriented manifold soup makes.
   const bool oriented_manifold = r.non_manifold_edges == 0 && r.inconsistent_edges == 0 &&
-                                 r.non_manifold_vertices == 0 &&
-                                 PMP::is_polygon_soup_a_polygon_mesh(polygons);
+                                 r.non_manifold_vertices == 0 && PMP::is_polygon_soup_a_polygon_mesh(polygons);
   if (!oriented_manifold) {
     r.self_intersecting_pairs = -1;
     r.enclosed_volume = std::numeric_limits<double>::quiet_NaN();
@@ -186,8 +183,7 @@ void require_closed_outward(const TriSurface& surface, const std::string& name) 
   if (r.non_manifold_edges > 0)
     fail("non-manifold (" + std::to_string(r.non_manifold_edges) + " edges shared by more than two faces)");
   if (r.non_manifold_vertices > 0)
-    fail("non-manifold (" + std::to_string(r.non_manifold_vertices) +
-         " vertices where separate fans of faces meet)");
+    fail("non-manifold (" + std::to_string(r.non_manifold_vertices) + " vertices where separate fans of faces meet)");
   if (r.inconsistent_edges > 0)
     fail("inconsistently oriented (" + std::to_string(r.inconsistent_edges) +
          " edges traversed in the same direction by both faces)");

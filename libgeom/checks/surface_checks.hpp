@@ -19,14 +19,14 @@ struct SurfaceReport {
   long non_manifold_vertices = 0;    // vertices whose faces form more than one fan (e.g. a bow tie)
   long self_intersecting_pairs = 0;  // face pairs that intersect other than in a shared vertex or
                                      // edge; -1 when not evaluated (not an oriented manifold)
-  bool closed = false;           // an oriented 2-manifold without boundary
-  bool self_intersects = false;  // self_intersecting_pairs > 0
-  bool outward = false;          // closed and the normals point out of the enclosed volume
-  bool bounds_volume = false;    // closed, free of self-intersections, and nested components
-                                 // alternate orientation (CGAL's does_bound_a_volume); also true
-                                 // for a surface inverted as a whole, which bounds the outside
-  double enclosed_volume = 0.0;  // [m^3], signed: positive when outward oriented; NaN when not closed
-  double area = 0.0;             // [m^2]
+  bool closed = false;               // an oriented 2-manifold without boundary
+  bool self_intersects = false;      // self_intersecting_pairs > 0
+  bool outward = false;              // closed and the normals point out of the enclosed volume
+  bool bounds_volume = false;        // closed, free of self-intersections, and nested components
+                                     // alternate orientation (CGAL's does_bound_a_volume); also true
+                                     // for a surface inverted as a whole, which bounds the outside
+  double enclosed_volume = 0.0;      // [m^3], signed: positive when outward oriented; NaN when not closed
+  double area = 0.0;                 // [m^2]
 };
 
 /// Measures and checks a triangle surface (N vertices, K faces, coordinates in m).

@@ -36,7 +36,8 @@ void fsync_path(const std::string& path, const std::string& final_path, const st
 
 void commit(const std::string& path, const std::string& temporary, Durability durability) {
   if (durability == Durability::Fsync) fsync_path(temporary, path, temporary);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail(path, "cannot rename " + temporary + " into place", errno, temporary);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    fail(path, "cannot rename " + temporary + " into place", errno, temporary);
   if (durability == Durability::Fsync) {
     const fs::path folder = fs::path(path).parent_path();
     fsync_path(folder.empty() ? "." : folder.string(), path, "");

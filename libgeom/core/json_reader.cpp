@@ -25,7 +25,8 @@ std::string brief(const json& value) {
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
-std::string field_message(const std::string& file, const std::string& path, const json& value, const std::string& allowed) {
+std::string field_message(const std::string& file, const std::string& path, const json& value,
+                          const std::string& allowed) {
   return file + ": field '" + path + "' = " + brief(value) + ": " + allowed;
 }
 
@@ -68,7 +69,8 @@ json parse_json(const std::string& text, const std::string& file) {
     if (open.empty()) return;
     OpenValue& parent = open.back();
     if (parent.object && parent.repeated)
-      throw InputError(field_message(file, child_path(parent), parsed, "repeats a key of this object; each key may appear once"));
+      throw InputError(
+          field_message(file, child_path(parent), parsed, "repeats a key of this object; each key may appear once"));
     if (!parent.object) ++parent.index;
   };
   const auto start = [&](bool object) {
@@ -81,8 +83,12 @@ json parse_json(const std::string& text, const std::string& file) {
   };
   const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: start(true); break;
-      case json::parse_event_t::array_start: start(false); break;
+      case json::parse_event_t::object_start:
+        start(true);
+        break;
+      case json::parse_event_t::array_start:
+        start(false);
+        break;
       case json::parse_event_t::key: {
         OpenValue& o = open.back();
         o.key = parsed.get<std::string>();
@@ -94,7 +100,9 @@ json parse_json(const std::string& text, const std::string& file) {
         open.pop_back();
         value_done(parsed);
         break;
-      case json::parse_event_t::value: value_done(parsed); break;
+      case json::parse_event_t::value:
+        value_done(parsed);
+        break;
     }
     return true;
   };
@@ -106,7 +114,8 @@ json parse_json(const std::string& text, const std::string& file) {
     const auto quote = what.find('\'');
     if (quote != std::string::npos && what.back() == '\'') token = what.substr(quote + 1, what.size() - quote - 2);
     const std::string path = open.empty() ? std::string("(root)") : child_path(open.back());
-    throw InputError(file + ": field '" + path + "' = " + token + ": must be a number within the range of a double (about 1.8e308)");
+    throw InputError(file + ": field '" + path + "' = " + token +
+                     ": must be a number within the range of a double (about 1.8e308)");
   } catch (const json::exception& e) {
     std::string what = e.what();
     const auto bracket = what.find("] ");
@@ -214,14 +223,17 @@ std::string JsonReader::choice(const std::string& key, const std::vector<std::st
   fail(key, "must be " + one_of(allowed));
 }
 
-std::string JsonReader::choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) {
   known_.insert(key);
   return has(key) ? choice(key, allowed) : fallback;
 }
 
 std::vector<double> JsonReader::numbers(const std::string& key, std::size_t n, const Range& range) {
   const std::string count = n ? std::to_string(n) : std::string("one or more");
-  const std::string allowed = "an array of " + count + " numbers" + (range.lo == -HUGE_VAL && range.hi == HUGE_VAL ? std::string(" (finite)") : " in " + range.text());
+  const std::string allowed =
+      "an array of " + count + " numbers" +
+      (range.lo == -HUGE_VAL && range.hi == HUGE_VAL ? std::string(" (finite)") : " in " + range.text());
   const json& v = required(key, allowed);
   if (!v.is_array() || (n ? v.size() != n : v.empty())) fail(key, "must be " + allowed);
   std::vector<double> out;
@@ -245,7 +257,8 @@ Eigen::Vector3d JsonReader::vector3(const std::string& key, const Eigen::Vector3
 
 Eigen::Vector3d JsonReader::unit_vector(const std::string& key) {
   const Eigen::Vector3d v = vector3(key);
-  if (!std::isfinite(v.norm()) || std::abs(v.norm() - 1) > 1e-3) fail(key, "must be a unit vector (length 1 within 1e-3)");
+  if (!std::isfinite(v.norm()) || std::abs(v.norm() - 1) > 1e-3)
+    fail(key, "must be a unit vector (length 1 within 1e-3)");
   return v.normalized();
 }
 
@@ -261,8 +274,9 @@ Eigen::Vector3d JsonReader::direction(const std::string& key) {
 std::vector<std::vector<double>> JsonReader::rows(const std::string& key, std::size_t min_rows, std::size_t max_rows,
                                                   std::size_t n, const Range& range) {
   const json& v = array(key, min_rows, max_rows);
-  const std::string allowed = "must be an array of " + std::to_string(n) + " numbers" +
-                              (range.lo == -HUGE_VAL && range.hi == HUGE_VAL ? std::string(" (finite)") : " in " + range.text());
+  const std::string allowed =
+      "must be an array of " + std::to_string(n) + " numbers" +
+      (range.lo == -HUGE_VAL && range.hi == HUGE_VAL ? std::string(" (finite)") : " in " + range.text());
   std::vector<std::vector<double>> out;
   out.reserve(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -270,7 +284,8 @@ std::vector<std::vector<double>> JsonReader::rows(const std::string& key, std::s
     if (!v[i].is_array() || v[i].size() != n) throw InputError(field_message(file_, row, v[i], allowed));
     std::vector<double> x;
     for (const json& e : v[i]) {
-      if (!e.is_number() || !range.contains(e.get<double>())) throw InputError(field_message(file_, row, v[i], allowed));
+      if (!e.is_number() || !range.contains(e.get<double>()))
+        throw InputError(field_message(file_, row, v[i], allowed));
       x.push_back(e.get<double>());
     }
     out.push_back(std::move(x));
@@ -302,7 +317,9 @@ JsonReader JsonReader::object_or_empty(const std::string& key) {
 
 const json& JsonReader::array(const std::string& key, std::size_t min_size, std::size_t max_size) {
   std::string allowed = "an array of " + std::to_string(min_size) +
-                        (max_size == SIZE_MAX ? std::string(" or more") : max_size == min_size ? std::string() : " to " + std::to_string(max_size)) +
+                        (max_size == SIZE_MAX   ? std::string(" or more")
+                         : max_size == min_size ? std::string()
+                                                : " to " + std::to_string(max_size)) +
                         " entries";
   const json& v = required(key, allowed);
   if (!v.is_array() || v.size() < min_size || v.size() > max_size) fail(key, "must be " + allowed);
@@ -313,7 +330,8 @@ std::vector<JsonReader> JsonReader::objects(const std::string& key, std::size_t 
   const json& v = array(key, min_size, max_size);
   std::vector<JsonReader> out;
   out.reserve(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) out.emplace_back(v[i], file_, path_of(key) + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.emplace_back(v[i], file_, path_of(key) + "[" + std::to_string(i) + "]");
   return out;
 }
 

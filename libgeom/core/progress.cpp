@@ -15,8 +15,13 @@ double peak_rss_bytes() {
 }
 
 Progress::Progress(std::string tool, int phases, bool quiet)
-    : tool_(std::move(tool)), phases_(phases), quiet_(quiet), terminal_(::isatty(STDERR_FILENO) == 1),
-      start_(clock::now()), phase_start_(start_), last_update_(start_ - std::chrono::hours(1)) {}
+    : tool_(std::move(tool)),
+      phases_(phases),
+      quiet_(quiet),
+      terminal_(::isatty(STDERR_FILENO) == 1),
+      start_(clock::now()),
+      phase_start_(start_),
+      last_update_(start_ - std::chrono::hours(1)) {}
 
 double Progress::elapsed() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
 
@@ -34,8 +39,10 @@ void Progress::begin(const std::string& phase) {
   phase_start_ = clock::now();
   ++phase_index_;
   if (quiet_) return;
-  if (phases_ > 0) std::fprintf(stderr, "%s [%d/%d] %s ...\n", tool_.c_str(), phase_index_, phases_, phase.c_str());
-  else std::fprintf(stderr, "%s [%s] ...\n", tool_.c_str(), phase.c_str());
+  if (phases_ > 0)
+    std::fprintf(stderr, "%s [%d/%d] %s ...\n", tool_.c_str(), phase_index_, phases_, phase.c_str());
+  else
+    std::fprintf(stderr, "%s [%s] ...\n", tool_.c_str(), phase.c_str());
 }
 
 void Progress::end() {
@@ -44,8 +51,10 @@ void Progress::end() {
   timings_.emplace_back(phase_, s);
   if (!quiet_) {
     if (open_line_) std::fputc('\n', stderr), open_line_ = false;
-    if (phases_ > 0) std::fprintf(stderr, "%s [%d/%d] %s done in %.2f s\n", tool_.c_str(), phase_index_, phases_, phase_.c_str(), s);
-    else std::fprintf(stderr, "%s [%s] done in %.2f s\n", tool_.c_str(), phase_.c_str(), s);
+    if (phases_ > 0)
+      std::fprintf(stderr, "%s [%d/%d] %s done in %.2f s\n", tool_.c_str(), phase_index_, phases_, phase_.c_str(), s);
+    else
+      std::fprintf(stderr, "%s [%s] done in %.2f s\n", tool_.c_str(), phase_.c_str(), s);
   }
   phase_.clear();
 }

@@ -16,9 +16,7 @@ struct PlanarCurve::Impl {
   Eigen::Spline<double, 2> spline;
   std::vector<double> u_table, s_table;  // arc length at uniformly spaced spline parameters
 
-  Eigen::Matrix<double, 2, 3> derivatives(double u) const {
-    return spline.derivatives(std::clamp(u, 0.0, 1.0), 2);
-  }
+  Eigen::Matrix<double, 2, 3> derivatives(double u) const { return spline.derivatives(std::clamp(u, 0.0, 1.0), 2); }
   double speed(double u) const { return derivatives(u).col(1).norm(); }
 
   double parameter_at(double s) const {
@@ -38,9 +36,11 @@ PlanarCurve::PlanarCurve(const std::vector<Eigen::Vector2d>& control_xz) : impl_
   if (control_xz.size() < 3) throw std::invalid_argument("a curve needs at least 3 control points");
   Eigen::Matrix2Xd pts(2, static_cast<long>(control_xz.size()));
   for (std::size_t i = 0; i < control_xz.size(); ++i) {
-    if (!control_xz[i].allFinite()) throw std::invalid_argument("control point " + std::to_string(i) + " is not finite");
+    if (!control_xz[i].allFinite())
+      throw std::invalid_argument("control point " + std::to_string(i) + " is not finite");
     if (i > 0 && (control_xz[i] - control_xz[i - 1]).norm() <= 1e-9)
-      throw std::invalid_argument("control points " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide");
+      throw std::invalid_argument("control points " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                                  " coincide");
     pts.col(static_cast<long>(i)) = control_xz[i];
   }
   Eigen::RowVectorXd knots;
@@ -108,7 +108,10 @@ double PlanarCurve::closest_arc_length(const Eigen::Vector3d& p) const {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   for (int it = 0; it < 60; ++it) {
     const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (dist2(a) < dist2(b)) hi = b; else lo = a;
+    if (dist2(a) < dist2(b))
+      hi = b;
+    else
+      lo = a;
   }
   return 0.5 * (lo + hi);
 }

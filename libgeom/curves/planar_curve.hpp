@@ -17,9 +17,9 @@ class PlanarCurve {
   PlanarCurve(PlanarCurve&&) noexcept;
   PlanarCurve& operator=(PlanarCurve&&) noexcept;
 
-  double length() const;                      // total arc length [m]
-  Eigen::Vector3d point(double s) const;      // position at arc length s, y = 0 [m]
-  Eigen::Vector3d tangent(double s) const;    // unit tangent (direction of increasing s)
+  double length() const;                    // total arc length [m]
+  Eigen::Vector3d point(double s) const;    // position at arc length s, y = 0 [m]
+  Eigen::Vector3d tangent(double s) const;  // unit tangent (direction of increasing s)
   /// Unit in-plane normal: the tangent turned +90 degrees in the (x, z) plane, N = (-t_z, 0, t_x).
   Eigen::Vector3d left_normal(double s) const;
   /// Signed curvature [1/m]: positive when the curve turns toward left_normal.

@@ -9,10 +9,14 @@ namespace gisim::geom {
 namespace {
 
 nlohmann::json table1_json(const Table1Figures& t) {
-  return {{"lesser_curvature_m", t.lesser_curvature}, {"greater_curvature_m", t.greater_curvature},
-          {"centerline_m", t.centerline},             {"cavity_volume_m3", t.cavity_volume},
-          {"widest_diameter_m", t.widest_diameter},   {"pyloric_diameter_m", t.pyloric_diameter},
-          {"cm_thickness_m", t.cm_thickness},         {"lm_thickness_m", t.lm_thickness}};
+  return {{"lesser_curvature_m", t.lesser_curvature},
+          {"greater_curvature_m", t.greater_curvature},
+          {"centerline_m", t.centerline},
+          {"cavity_volume_m3", t.cavity_volume},
+          {"widest_diameter_m", t.widest_diameter},
+          {"pyloric_diameter_m", t.pyloric_diameter},
+          {"cm_thickness_m", t.cm_thickness},
+          {"lm_thickness_m", t.lm_thickness}};
 }
 }  // namespace
 
@@ -48,11 +52,13 @@ nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const T
     t1["measured_on_mesh"] = table1_json(measured->table1);
     const auto p = table1_json(paper), m = table1_json(measured->table1);
     nlohmann::json err;
-    for (auto it = p.begin(); it != p.end(); ++it) err[it.key()] = m[it.key()].get<double>() / it.value().get<double>() - 1.0;
+    for (auto it = p.begin(); it != p.end(); ++it)
+      err[it.key()] = m[it.key()].get<double>() / it.value().get<double>() - 1.0;
     t1["measured_relative_error"] = err;
     nlohmann::json planes = nlohmann::json::array();
     for (const auto& pm : measured->planes) {
-      nlohmann::json e = {{"index", pm.index}, {"major_diameter_m", pm.major_diameter}, {"minor_diameter_m", pm.minor_diameter}};
+      nlohmann::json e = {
+          {"index", pm.index}, {"major_diameter_m", pm.major_diameter}, {"minor_diameter_m", pm.minor_diameter}};
       if (pm.samples > 0) {
         e["cm_thickness_m"] = {{"mean", pm.cm_mean}, {"min", pm.cm_min}, {"max", pm.cm_max}};
         e["lm_thickness_m"] = {{"mean", pm.lm_mean}, {"min", pm.lm_min}, {"max", pm.lm_max}};
@@ -86,8 +92,11 @@ nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const T
                        {"min_dihedral_angle_rad", q.min_dihedral},
                        {"mean_edge_length_m", q.edge_mean}});
   }
-  j["mesh"] = {{"nodes", mesh.nodes.rows()}, {"tets", mesh.tets.rows()}, {"surface_triangles", mesh.tris.rows()},
-               {"regions", regions}, {"surfaces", mesh.surface_names}};
+  j["mesh"] = {{"nodes", mesh.nodes.rows()},
+               {"tets", mesh.tets.rows()},
+               {"surface_triangles", mesh.tris.rows()},
+               {"regions", regions},
+               {"surfaces", mesh.surface_names}};
   j["cad_cavity_volume_m3"] = cad.cavity_volume;
 
   nlohmann::json cj = nlohmann::json::array();

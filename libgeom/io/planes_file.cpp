@@ -73,14 +73,15 @@ SectionPlane read_plane(JsonReader r, const Centerline& c, int expected_index) {
   p.semi_minor = r.number("semi_minor", core::positive("m", 1e3));
   p.arc_length = r.number("arc_length", core::between(0, c.length * (1.0 + 1e-6), "m (0..centerline.length)"));
   r.finish();
-  if (std::abs(p.major_axis.dot(p.normal)) > 1e-3) r.fail("major_axis", "must be perpendicular to normal (|dot| <= 1e-3)");
+  if (std::abs(p.major_axis.dot(p.normal)) > 1e-3)
+    r.fail("major_axis", "must be perpendicular to normal (|dot| <= 1e-3)");
   if ((p.minor_axis - p.normal.cross(p.major_axis)).norm() > 1e-3)
     r.fail("minor_axis", "must equal normal x major_axis = " + vec_str(p.normal.cross(p.major_axis)) + " within 1e-3");
   Eigen::Vector3d point, tangent;
   centerline_at(c, p.arc_length, point, tangent);
   if ((point - p.origin).norm() > 0.01 * c.length)
-    r.fail("origin", "must lie within 1% of the centerline length of the centerline point " + vec_str(point) +
-                         " at arc_length");
+    r.fail("origin",
+           "must lie within 1% of the centerline length of the centerline point " + vec_str(point) + " at arc_length");
   if (p.normal.dot(tangent) < std::cos(10.0 * M_PI / 180.0))
     r.fail("normal", "must be within 10 degrees of the centerline tangent " + vec_str(tangent) + " at arc_length");
   return p;
@@ -103,7 +104,8 @@ EsophagusAxis read_esophagus(JsonReader r) {
 Points3 read_curve(JsonReader& r, const std::string& key) {
   const auto rows = r.rows(key, 2, SIZE_MAX, 3, kPosition);
   Points3 p(static_cast<Eigen::Index>(rows.size()), 3);
-  for (std::size_t i = 0; i < rows.size(); ++i) p.row(static_cast<Eigen::Index>(i)) << rows[i][0], rows[i][1], rows[i][2];
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    p.row(static_cast<Eigen::Index>(i)) << rows[i][0], rows[i][1], rows[i][2];
   return p;
 }
 
@@ -223,8 +225,9 @@ void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, cons
   for (const auto& name : mesh.region_names)
     if (name.rfind("esophagus", 0) == 0 || name == "LES") mesh_has_esophagus = true;
   if (mesh_has_esophagus && planes.model == "stomach")
-    throw core::InputError(core::field_message(planes_path, "model", planes.model,
-                                               "the mesh " + mesh_path + " has esophagus layers; allowed: combined, esophagus"));
+    throw core::InputError(
+        core::field_message(planes_path, "model", planes.model,
+                            "the mesh " + mesh_path + " has esophagus layers; allowed: combined, esophagus"));
 
   const Eigen::Vector3d lo = mesh.nodes.colwise().minCoeff().transpose();
   const Eigen::Vector3d hi = mesh.nodes.colwise().maxCoeff().transpose();
@@ -232,11 +235,12 @@ void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, cons
   auto inside = [&](const Eigen::Vector3d& p) {
     return (p.array() >= lo.array() - margin).all() && (p.array() <= hi.array() + margin).all();
   };
-  const std::string box = "must lie inside the mesh bounding box " + vec_str(lo) + ".." + vec_str(hi) + " of " + mesh_path +
-                          " (+10% of its diagonal)";
+  const std::string box = "must lie inside the mesh bounding box " + vec_str(lo) + ".." + vec_str(hi) + " of " +
+                          mesh_path + " (+10% of its diagonal)";
   for (const auto& p : planes.planes)
     if (!inside(p.origin))
-      throw core::InputError(core::field_message(planes_path, "planes[" + std::to_string(p.index - 1) + "].origin", vec(p.origin), box));
+      throw core::InputError(
+          core::field_message(planes_path, "planes[" + std::to_string(p.index - 1) + "].origin", vec(p.origin), box));
   for (Eigen::Index i = 0; i < planes.centerline.points.rows(); ++i)
     if (!inside(planes.centerline.points.row(i).transpose()))
       throw core::InputError(core::field_message(planes_path, "centerline.samples[" + std::to_string(i) + "].point",

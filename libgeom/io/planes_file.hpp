@@ -19,17 +19,17 @@ namespace gisim::geom {
 
 /// Centerline from the fundus apex (s = 0) toward the pylorus/duodenum.
 struct Centerline {
-  double length = 0.0;     // total arc length [m]
-  Eigen::VectorXd s;       // P arc lengths, strictly increasing [m]
-  Points3 points;          // P x 3 [m]
-  Points3 tangents;        // P x 3 unit, fundus -> pylorus
+  double length = 0.0;  // total arc length [m]
+  Eigen::VectorXd s;    // P arc lengths, strictly increasing [m]
+  Points3 points;       // P x 3 [m]
+  Points3 tangents;     // P x 3 unit, fundus -> pylorus
 };
 
 /// Straight esophagus axis; circular fibers lie in planes normal to it, longitudinal along it.
 struct EsophagusAxis {
-  Eigen::Vector3d origin;      // lower end [m]
-  Eigen::Vector3d direction;   // unit, upward
-  double length = 0.0;         // [m]
+  Eigen::Vector3d origin;                 // lower end [m]
+  Eigen::Vector3d direction;              // unit, upward
+  double length = 0.0;                    // [m]
   double les_begin = 0.0, les_end = 0.0;  // LES band along the axis from origin [m]
 };
 

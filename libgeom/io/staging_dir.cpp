@@ -99,7 +99,9 @@ void StagingDir::commit() {
   for (const auto& name : names_) {
     std::error_code ec;
     fs::rename(staging_ / name, out_dir_ / name, ec);
-    if (ec) throw std::runtime_error((out_dir_ / name).string() + ": cannot move the staged file into place: " + ec.message());
+    if (ec)
+      throw std::runtime_error((out_dir_ / name).string() +
+                               ": cannot move the staged file into place: " + ec.message());
   }
 }
 

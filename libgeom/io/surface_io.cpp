@@ -40,8 +40,7 @@ struct ExactPointHash {
 
 // -0.0 and +0.0 compare equal but hash differently; adding +0.0 turns -0.0 into +0.0.
 ExactPoint weld_key(const aiVector3D& v) {
-  return {static_cast<double>(v.x) + 0.0, static_cast<double>(v.y) + 0.0,
-          static_cast<double>(v.z) + 0.0};
+  return {static_cast<double>(v.x) + 0.0, static_cast<double>(v.y) + 0.0, static_cast<double>(v.z) + 0.0};
 }
 
 std::string assimp_exporter_id(const std::string& path, const std::string& format) {
@@ -49,8 +48,7 @@ std::string assimp_exporter_id(const std::string& path, const std::string& forma
   if (format == "stl-ascii") return "stl";
   if (format == "obj") return "objnomtl";  // "obj" would also write a .mtl file beside it
   if (format == "ply") return "plyb";
-  throw std::runtime_error(path + ": unknown surface format '" + format +
-                           "'; allowed: stl, stl-ascii, obj, ply");
+  throw std::runtime_error(path + ": unknown surface format '" + format + "'; allowed: stl, stl-ascii, obj, ply");
 }
 
 }  // namespace
@@ -107,9 +105,9 @@ void write_surface(const std::string& path, const TriSurface& surface, const std
   scene.mRootNode->mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMeshes = 1;
-  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mMeshes = new aiMesh* [1] { new aiMesh() };
   aiMesh& mesh = *scene.mMeshes[0];
   mesh.mMaterialIndex = 0;
   mesh.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
@@ -149,8 +147,8 @@ TriSurface read_surface(const std::string& path) {
   Assimp::Importer importer;
   // ValidateDataStructure runs before the other steps, so a malformed scene is rejected before
   // Triangulate or PreTransformVertices (which applies node transforms) index into it.
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices);
   if (scene == nullptr) fail(std::string("cannot read surface: ") + importer.GetErrorString());
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("file holds an incomplete scene");
   if (scene->mNumMeshes == 0 || scene->mMeshes == nullptr) fail("file holds no mesh");
@@ -169,8 +167,8 @@ TriSurface read_surface(const std::string& path) {
       const aiVector3D& v = mesh->mVertices[i];
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
         std::ostringstream s;
-        s << "vertex " << vertex_offset + i << " has a non-finite coordinate (" << v.x << ", " << v.y
-          << ", " << v.z << ")";
+        s << "vertex " << vertex_offset + i << " has a non-finite coordinate (" << v.x << ", " << v.y << ", " << v.z
+          << ")";
         fail(s.str());
       }
       const auto [it, inserted] = welded_index.emplace(weld_key(v), static_cast<int>(welded.size()));
@@ -188,8 +186,8 @@ TriSurface read_surface(const std::string& path) {
         const long v = vertex_offset + static_cast<long>(face.mIndices[c]);
         if (v >= vertex_end) {
           std::ostringstream s;
-          s << "face " << faces.size() << " has vertex index " << v << ", allowed " << vertex_offset
-            << ".." << vertex_end - 1;
+          s << "face " << faces.size() << " has vertex index " << v << ", allowed " << vertex_offset << ".."
+            << vertex_end - 1;
           fail(s.str());
         }
         tri[c] = weld_of[v];

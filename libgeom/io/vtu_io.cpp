@@ -50,8 +50,8 @@ void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& f
 
   auto add_int = [&](const std::string& name, const Eigen::VectorXi& values) {
     if (values.size() != m)
-      throw std::runtime_error(path + ": cell field '" + name + "' has " +
-                               std::to_string(values.size()) + " values for " + std::to_string(m) + " cells");
+      throw std::runtime_error(path + ": cell field '" + name + "' has " + std::to_string(values.size()) +
+                               " values for " + std::to_string(m) + " cells");
     vtkNew<vtkIntArray> a;
     a->SetName(name.c_str());
     a->SetNumberOfValues(m);
@@ -62,8 +62,8 @@ void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& f
   for (const auto& [name, values] : fields.ints) add_int(name, values);
   for (const auto& [name, values] : fields.reals) {
     if (values.rows() != m)
-      throw std::runtime_error(path + ": cell field '" + name + "' has " +
-                               std::to_string(values.rows()) + " rows for " + std::to_string(m) + " cells");
+      throw std::runtime_error(path + ": cell field '" + name + "' has " + std::to_string(values.rows()) +
+                               " rows for " + std::to_string(m) + " cells");
     vtkNew<vtkDoubleArray> a;
     a->SetName(name.c_str());
     a->SetNumberOfComponents(static_cast<int>(values.cols()));
@@ -86,13 +86,11 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
   if (!std::filesystem::is_regular_file(path))
     throw std::runtime_error(path + ": file does not exist or is not a regular file");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
-  if (!reader->CanReadFile(path.c_str()))
-    throw std::runtime_error(path + ": not a VTK XML unstructured grid");
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK XML unstructured grid");
   reader->SetFileName(path.c_str());
   reader->Update();
   vtkUnstructuredGrid* grid = reader->GetOutput();
-  if (grid == nullptr || grid->GetNumberOfCells() == 0)
-    throw std::runtime_error(path + ": no cells");
+  if (grid == nullptr || grid->GetNumberOfCells() == 0) throw std::runtime_error(path + ": no cells");
 
   TetMesh mesh;
   const long n = grid->GetNumberOfPoints();

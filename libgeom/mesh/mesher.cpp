@@ -12,8 +12,8 @@
 
 namespace gisim::geom {
 
-TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout,
-                      ModelKind kind, int threads) {
+TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout, ModelKind kind,
+                      int threads) {
   gmsh_call("meshing", [&] {
     int group = 1;
     for (const auto& r : cad.regions) {
@@ -43,7 +43,8 @@ TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const S
       // Distance to the tube's axis segment [o, o + L d], less the tube's outer radius.
       std::ostringstream along;
       along.precision(17);
-      along << "((x-(" << o.x() << "))*(" << d.x() << ")+(y-(" << o.y() << "))*(" << d.y() << ")+(z-(" << o.z() << "))*(" << d.z() << "))";
+      along << "((x-(" << o.x() << "))*(" << d.x() << ")+(y-(" << o.y() << "))*(" << d.y() << ")+(z-(" << o.z()
+            << "))*(" << d.z() << "))";
       const std::string t = "min(max(" + along.str() + ", 0), " + std::to_string(params.esophagus.length) + ")";
       auto coord = [&](const char* v, double oc, double dc) {
         std::ostringstream e;
@@ -51,8 +52,8 @@ TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const S
         e << "(" << v << "-(" << oc << ")-(" << dc << ")*" << t << ")";
         return e.str();
       };
-      size << ", " << m.esophagus_size << " + 0.5 * max(0, sqrt(" << coord("x", o.x(), d.x()) << "^2+" << coord("y", o.y(), d.y())
-           << "^2+" << coord("z", o.z(), d.z()) << "^2) - " << f.outer_radius << ")";
+      size << ", " << m.esophagus_size << " + 0.5 * max(0, sqrt(" << coord("x", o.x(), d.x()) << "^2+"
+           << coord("y", o.y(), d.y()) << "^2+" << coord("z", o.z(), d.z()) << "^2) - " << f.outer_radius << ")";
     }
     size << ")";
     const int field = gmsh::model::mesh::field::add("MathEval");

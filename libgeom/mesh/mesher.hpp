@@ -14,8 +14,8 @@ namespace gisim::geom {
 /// params.mesh.size, refined to pylorus_size_factor * size within pylorus_refinement_radius of
 /// the pylorus plane's centre (stomach models). threads = 0 lets Gmsh choose.
 /// Returns the mesh as a TetMesh (validated, tets positively oriented).
-TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout,
-                      ModelKind kind, int threads);
+TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout, ModelKind kind,
+                      int threads);
 
 /// Writes the current Gmsh model's mesh as .msh 4.1 (ASCII, physical groups only), atomically
 /// (core::write_file_atomically).

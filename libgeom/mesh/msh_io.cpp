@@ -44,7 +44,6 @@ TetMesh read_msh(const std::string& path) {
 TetMesh tet_mesh_of_current_model(const std::string& source) {
   TetMesh mesh;
   gmsh_call(source, [&] {
-
     std::vector<std::size_t> node_tags;
     std::vector<double> coords, parametric;
     gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
@@ -77,8 +76,8 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
         gmsh::model::mesh::getElements(types, tags, nodes, 3, entity);
         for (std::size_t t = 0; t < types.size(); ++t) {
           if (types[t] != 4)
-            throw std::runtime_error("region '" + volumes[r].name + "' holds element type " +
-                                     std::to_string(types[t]) + "; only linear tetrahedra (4) are allowed");
+            throw std::runtime_error("region '" + volumes[r].name + "' holds element type " + std::to_string(types[t]) +
+                                     "; only linear tetrahedra (4) are allowed");
           for (std::size_t e = 0; e < tags[t].size(); ++e) {
             if (seen_tet.count(tags[t][e])) continue;  // an entity in two groups: first name wins
             seen_tet[tags[t][e]] = true;
@@ -103,8 +102,8 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
         for (std::size_t t = 0; t < types.size(); ++t) {
           if (types[t] != 2) continue;
           for (std::size_t e = 0; e < tags[t].size(); ++e) {
-            tris.push_back({node_index(nodes[t][3 * e]), node_index(nodes[t][3 * e + 1]),
-                            node_index(nodes[t][3 * e + 2])});
+            tris.push_back(
+                {node_index(nodes[t][3 * e]), node_index(nodes[t][3 * e + 1]), node_index(nodes[t][3 * e + 2])});
             tri_surface.push_back(static_cast<int>(s));
           }
         }
@@ -115,8 +114,8 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
     mesh.tet_region.resize(static_cast<long>(tets.size()));
     for (std::size_t e = 0; e < tets.size(); ++e) {
       auto& t = tets[e];
-      const double v = tet_signed_volume(mesh.nodes.row(t[0]), mesh.nodes.row(t[1]),
-                                         mesh.nodes.row(t[2]), mesh.nodes.row(t[3]));
+      const double v =
+          tet_signed_volume(mesh.nodes.row(t[0]), mesh.nodes.row(t[1]), mesh.nodes.row(t[2]), mesh.nodes.row(t[3]));
       if (v < 0) std::swap(t[2], t[3]);
       for (int k = 0; k < 4; ++k) mesh.tets(static_cast<long>(e), k) = t[k];
       mesh.tet_region(static_cast<long>(e)) = tet_region[e];

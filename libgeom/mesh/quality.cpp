@@ -23,7 +23,8 @@ double tet_gamma(const TetMesh& mesh, long e) {
                              (p[2] - p[0]).cross(p[3] - p[0]).norm() + (p[2] - p[1]).cross(p[3] - p[1]).norm());
   const double r_in = 0.5 * six_v / area;  // 3V / A
   // Circumradius: |a^2 (b x c) + b^2 (c x a) + c^2 (a x b)| / (12 V).
-  const Eigen::Vector3d num = a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b);
+  const Eigen::Vector3d num =
+      a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b);
   const double r_circ = num.norm() / (2.0 * six_v);
   return 3.0 * r_in / r_circ;
 }

@@ -16,11 +16,11 @@ double tet_min_dihedral(const TetMesh& mesh, long e);
 struct RegionQuality {
   std::string region;
   long tets = 0;
-  double volume = 0;                         // [m^3]
-  double gamma_min = 0, gamma_mean = 0;      // gamma = 3 r_in / r_circ
-  double min_dihedral = 0;                   // [rad]
-  long gamma_below_0_1 = 0;                  // count of poor tets
-  double edge_mean = 0;                      // mean edge length [m]
+  double volume = 0;                     // [m^3]
+  double gamma_min = 0, gamma_mean = 0;  // gamma = 3 r_in / r_circ
+  double min_dihedral = 0;               // [rad]
+  long gamma_below_0_1 = 0;              // count of poor tets
+  double edge_mean = 0;                  // mean edge length [m]
 };
 
 /// Per-region quality statistics (threaded over tets).

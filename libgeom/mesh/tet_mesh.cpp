@@ -18,8 +18,8 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
 int TetMesh::region_index(const std::string& name) const { return index_of(region_names, name); }
 int TetMesh::surface_index(const std::string& name) const { return index_of(surface_names, name); }
 
-double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                         const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         const Eigen::Vector3d& d) {
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }
 
@@ -42,9 +42,7 @@ bool triangle_plane_cut(const Eigen::Vector3d& a, const Eigen::Vector3d& b, cons
 }
 
 void validate_tet_mesh(const TetMesh& mesh, const std::string& source) {
-  auto fail = [&](const std::string& what) {
-    throw std::runtime_error(source + ": " + what);
-  };
+  auto fail = [&](const std::string& what) { throw std::runtime_error(source + ": " + what); };
   const long n = mesh.nodes.rows();
   if (n == 0) fail("mesh has no nodes");
   if (mesh.tets.rows() == 0) fail("mesh has no tetrahedra");

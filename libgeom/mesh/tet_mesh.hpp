@@ -29,8 +29,8 @@ struct TetMesh {
 };
 
 /// Signed volume of tetrahedron (a, b, c, d) [m^3]; positive when (b-a, c-a, d-a) is right-handed.
-double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                         const Eigen::Vector3d& c, const Eigen::Vector3d& d);
+double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         const Eigen::Vector3d& d);
 
 /// Where the plane through `origin` with unit `normal` cuts triangle (a, b, c) [m]: the two
 /// points on its edges whose ends lie on opposite sides (a vertex on the plane counts as the

@@ -23,11 +23,13 @@ std::string num(double x) {
 
 StomachParams read_stomach(JsonReader f) {
   StomachParams p;
-  for (const auto& xz : f.rows("centerline_xz", 3, 200, 2, between(-10, 10, "m"))) p.centerline_xz.emplace_back(xz[0], xz[1]);
+  for (const auto& xz : f.rows("centerline_xz", 3, 200, 2, between(-10, 10, "m")))
+    p.centerline_xz.emplace_back(xz[0], xz[1]);
   p.cm_thickness = f.number("cm_thickness", between(1e-4, 0.02, "m"));
   p.lm_thickness = f.number("lm_thickness", between(1e-4, 0.02, "m"));
   p.fundus_cap_depth = f.number("fundus_cap_depth", between(1e-3, 0.2, "m"));
-  p.target_volume = f.number("target_volume", p.target_volume, between(0.0, 0.01, "m^3 (0: keep the given semi-minor axes)"));
+  p.target_volume =
+      f.number("target_volume", p.target_volume, between(0.0, 0.01, "m^3 (0: keep the given semi-minor axes)"));
   p.pylorus_plane = int(f.integer("pylorus_plane", p.pylorus_plane, 1, 14));
   std::vector<JsonReader> sections = f.objects("sections", 14, 14);
   for (std::size_t i = 0; i < sections.size(); ++i) {
@@ -39,13 +41,15 @@ StomachParams read_stomach(JsonReader f) {
     sec.semi_minor = s.number("semi_minor", between(1e-3, 0.2, "m"));
     sec.cm_thickness = s.number("cm_thickness", p.cm_thickness, between(1e-4, 0.02, "m"));
     if (sec.semi_minor > sec.semi_major)
-      s.fail("semi_minor", "exceeds semi_major = " + num(sec.semi_major) +
-                               "; the major axis must span lesser to greater curvature");
+      s.fail("semi_minor",
+             "exceeds semi_major = " + num(sec.semi_major) + "; the major axis must span lesser to greater curvature");
     if (i == 0 && sec.semi_minor != sec.semi_major)
       s.fail("semi_minor", "differs from semi_major = " + num(sec.semi_major) +
                                "; plane 1 carries the fundus dome (a spheroid), so its section must be a circle");
-    if (i == 0 && sec.position != 0.0) s.fail("position", "the first plane's must be 0 (the centerline starts at plane 1)");
-    if (i + 1 == sections.size() && sec.position != 1.0) s.fail("position", "the last plane's must be 1 (the centerline ends at plane 14)");
+    if (i == 0 && sec.position != 0.0)
+      s.fail("position", "the first plane's must be 0 (the centerline starts at plane 1)");
+    if (i + 1 == sections.size() && sec.position != 1.0)
+      s.fail("position", "the last plane's must be 1 (the centerline ends at plane 14)");
     if (i > 0 && !(sec.position > p.sections.back().position))
       s.fail("position", "must exceed the previous plane's " + num(p.sections.back().position) +
                              " (planes are ordered along the centerline)");
@@ -72,8 +76,8 @@ EsophagusParams read_esophagus(JsonReader f) {
     p.layers.push_back(layer);
   }
   if (p.les_offset + p.les_length > p.length)
-    f.fail("les_offset", "+ les_length = " + num(p.les_offset + p.les_length) +
-                             " m runs past the tube length " + num(p.length) + " m");
+    f.fail("les_offset", "+ les_length = " + num(p.les_offset + p.les_length) + " m runs past the tube length " +
+                             num(p.length) + " m");
   f.finish();
   return p;
 }
@@ -82,7 +86,8 @@ MeshParams read_mesh(JsonReader f) {
   MeshParams p;
   p.size = f.number("size", between(2e-4, 0.05, "m"));
   p.pylorus_size_factor = f.number("pylorus_size_factor", p.pylorus_size_factor, between(0.1, 1.0));
-  p.pylorus_refinement_radius = f.number("pylorus_refinement_radius", p.pylorus_refinement_radius, between(0.0, 0.2, "m"));
+  p.pylorus_refinement_radius =
+      f.number("pylorus_refinement_radius", p.pylorus_refinement_radius, between(0.0, 0.2, "m"));
   p.esophagus_size = f.number("esophagus_size", p.esophagus_size, between(1e-4, 0.05, "m"));
   p.algorithm = f.choice("algorithm", p.algorithm, {"delaunay", "hxt"});
   p.optimize_passes = int(f.integer("optimize_passes", p.optimize_passes, 0, 10));
@@ -110,8 +115,9 @@ void apply_override(nlohmann::json& root, const std::string& file, const std::st
     }
     const std::string parent = key.substr(0, dot);
     if (!node->contains(part) || !(*node)[part].is_object())
-      throw core::InputError(core::field_message(file, parent, node->contains(part) ? (*node)[part] : nlohmann::json(nlohmann::json::value_t::discarded),
-                                                 "is not an object in the file, so --set '" + assignment + "' cannot set a key inside it"));
+      throw core::InputError(core::field_message(
+          file, parent, node->contains(part) ? (*node)[part] : nlohmann::json(nlohmann::json::value_t::discarded),
+          "is not an object in the file, so --set '" + assignment + "' cannot set a key inside it"));
     node = &(*node)[part];
     start = dot + 1;
   }

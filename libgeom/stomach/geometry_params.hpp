@@ -23,8 +23,8 @@ struct StomachParams {
   double fundus_cap_depth = 0;                 // height of the half-ellipsoid dome beyond plane 1 [m]
   double cm_thickness = 0.00275;               // circular muscle (inner layer) [m]
   double lm_thickness = 0.00275;               // longitudinal muscle (outer layer) [m]
-  /// When > 0, the semi-minor axes of the planes between plane 1 and the pylorus are scaled by one common factor so that the
-  /// cavity holds this volume [m^3] (a fill state); semi-major axes and lengths are kept.
+  /// When > 0, the semi-minor axes of the planes between plane 1 and the pylorus are scaled by one common factor so
+  /// that the cavity holds this volume [m^3] (a fill state); semi-major axes and lengths are kept.
   double target_volume = 0;
 };
 
@@ -47,14 +47,14 @@ struct EsophagusParams {
 };
 
 struct MeshParams {
-  double size = 0.003;                  // target tetrahedron edge length [m]
-  double pylorus_size_factor = 0.5;     // size near the pylorus = factor * size
+  double size = 0.003;                      // target tetrahedron edge length [m]
+  double pylorus_size_factor = 0.5;         // size near the pylorus = factor * size
   double pylorus_refinement_radius = 0.03;  // refined ball around the pylorus centre [m]
-  double esophagus_size = 0.0012;       // edge length in and near the esophagus, whose layers are ~1 mm thick [m]
+  double esophagus_size = 0.0012;           // edge length in and near the esophagus, whose layers are ~1 mm thick [m]
   // Gmsh 3D algorithm: "delaunay" (sequential, default) or "hxt" (parallel; seen to give a few
   // tets the wrong layer where the pyloric wall is two elements thick, which the checks catch).
   std::string algorithm = "delaunay";
-  int optimize_passes = 1;              // Gmsh tetrahedral quality optimisation passes
+  int optimize_passes = 1;  // Gmsh tetrahedral quality optimisation passes
 };
 
 struct GeometryParams {

@@ -103,12 +103,13 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 
 double distance_to(const TetMesh& mesh, const std::vector<Face>& faces, const Eigen::Vector3d& p) {
   double best = std::numeric_limits<double>::max();
-  for (const auto& f : faces) best = std::min(best, point_triangle_distance(p, node(mesh, f[0]), node(mesh, f[1]), node(mesh, f[2])));
+  for (const auto& f : faces)
+    best = std::min(best, point_triangle_distance(p, node(mesh, f[0]), node(mesh, f[1]), node(mesh, f[2])));
   return best;
 }
 
-std::vector<Face> near_plane(const TetMesh& mesh, const std::vector<Face>& faces, const SectionPlane& plane, double band,
-                             double radius) {
+std::vector<Face> near_plane(const TetMesh& mesh, const std::vector<Face>& faces, const SectionPlane& plane,
+                             double band, double radius) {
   std::vector<Face> out;
   for (const auto& f : faces) {
     const Eigen::Vector3d c = (node(mesh, f[0]) + node(mesh, f[1]) + node(mesh, f[2])) / 3.0;
@@ -145,7 +146,8 @@ TriSurface fluid_boundary(const TetMesh& mesh, const std::vector<std::string>& w
       const Eigen::Vector3d centroid = (node(mesh, f[0]) + node(mesh, f[1]) + node(mesh, f[2])) / 3.0;
       const CapPlane* nearest = &cap_planes.front();
       for (const auto& cp : cap_planes)
-        if (std::abs((centroid - cp.origin).dot(cp.outward_normal)) < std::abs((centroid - nearest->origin).dot(nearest->outward_normal)))
+        if (std::abs((centroid - cp.origin).dot(cp.outward_normal)) <
+            std::abs((centroid - nearest->origin).dot(nearest->outward_normal)))
           nearest = &cp;
       const Eigen::Vector3d best = nearest->outward_normal;
       if (n.dot(best) < 0) std::swap(f[1], f[2]);
@@ -194,7 +196,8 @@ MeshMeasurements measure_stomach_mesh(const TetMesh& mesh, const StomachLayout& 
   }
   t.centerline = s_pylorus;
 
-  const TriSurface fluid = fluid_boundary(mesh, {"cavity"}, {"cavity_end"}, {{layout.planes().back().origin, layout.planes().back().normal}});
+  const TriSurface fluid = fluid_boundary(mesh, {"cavity"}, {"cavity_end"},
+                                          {{layout.planes().back().origin, layout.planes().back().normal}});
   t.cavity_volume = check_surface(fluid).enclosed_volume;
 
   double thickness_cm = 0, thickness_lm = 0;
@@ -220,8 +223,7 @@ MeshMeasurements measure_stomach_mesh(const TetMesh& mesh, const StomachLayout& 
       const auto local_interface = near_plane(mesh, interface, plane, band, radius + band);
       const auto local_outer = near_plane(mesh, outer, plane, band, radius + band);
       std::vector<Eigen::Vector3d> interface_points;
-      for (const auto& seg : cut(mesh, local_interface, plane.origin, plane.normal))
-        interface_points.push_back(seg[0]);
+      for (const auto& seg : cut(mesh, local_interface, plane.origin, plane.normal)) interface_points.push_back(seg[0]);
       pm.cm_min = pm.lm_min = std::numeric_limits<double>::max();
       // Points are shared by neighbouring segments; every second one is enough.
       for (std::size_t i = 0; i < points.size(); i += 2) {

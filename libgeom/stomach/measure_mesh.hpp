@@ -35,13 +35,13 @@ TriSurface region_boundary(const TetMesh& mesh, int region);
 struct PlaneMeasure {
   int index = 0;
   double major_diameter = 0, minor_diameter = 0;  // cavity extents in the plane [m]
-  double cm_mean = 0, cm_min = 0, cm_max = 0;      // distance cavity wall -> CM/LM interface [m]
-  double lm_mean = 0, lm_min = 0, lm_max = 0;      // distance interface -> outer surface [m]
+  double cm_mean = 0, cm_min = 0, cm_max = 0;     // distance cavity wall -> CM/LM interface [m]
+  double lm_mean = 0, lm_min = 0, lm_max = 0;     // distance interface -> outer surface [m]
   long samples = 0;
 };
 
 struct MeshMeasurements {
-  Table1Figures table1;          // all figures measured on the mesh
+  Table1Figures table1;  // all figures measured on the mesh
   std::vector<PlaneMeasure> planes;
 };
 

@@ -85,8 +85,9 @@ StomachLayout::StomachLayout(const StomachParams& params, const std::string& sou
       while (after < static_cast<int>(planes_.size()) && planes_[after].arc_length < s) ++after;
       std::ostringstream m;
       m << source << ": stomach.sections[" << after - 1 << ".." << after << "] self-intersect near s = " << s
-        << " m: section half-width with wall " << half_width << " m exceeds 95% of the centerline's radius of curvature "
-        << 1.0 / kappa << " m there; reduce semi_major or straighten stomach.centerline_xz";
+        << " m: section half-width with wall " << half_width
+        << " m exceeds 95% of the centerline's radius of curvature " << 1.0 / kappa
+        << " m there; reduce semi_major or straighten stomach.centerline_xz";
       throw std::runtime_error(m.str());
     }
   }

@@ -16,10 +16,11 @@ namespace gisim::geom {
 struct SectionPlane {
   int index = 0;  // 1-based
   std::string name;
-  Eigen::Vector3d origin, normal, major_axis, minor_axis;  // normal = centerline tangent; major toward greater curvature
-  double semi_major = 0, semi_minor = 0;                   // cavity (inner) semi-axes [m]
-  double arc_length = 0;                                   // s from the fundus apex [m]
-  double cm_thickness = 0, lm_thickness = 0;               // wall layers at this plane [m]
+  Eigen::Vector3d origin, normal, major_axis,
+      minor_axis;                             // normal = centerline tangent; major toward greater curvature
+  double semi_major = 0, semi_minor = 0;      // cavity (inner) semi-axes [m]
+  double arc_length = 0;                      // s from the fundus apex [m]
+  double cm_thickness = 0, lm_thickness = 0;  // wall layers at this plane [m]
 };
 
 class StomachLayout {
@@ -70,12 +71,12 @@ class StomachLayout {
 /// bend to the pylorus plane, the greater from the cardia over the fundus and down the outside
 /// to the pylorus plane; the centerline from the fundus apex to the pylorus plane.
 struct Table1Figures {
-  double lesser_curvature = 0;   // [m]
-  double greater_curvature = 0;  // [m]
-  double centerline = 0;         // [m]
-  double cavity_volume = 0;      // [m^3]
-  double widest_diameter = 0;    // largest section major diameter [m]
-  double pyloric_diameter = 0;   // inner diameter at the pylorus plane (mean of both axes) [m]
+  double lesser_curvature = 0;                // [m]
+  double greater_curvature = 0;               // [m]
+  double centerline = 0;                      // [m]
+  double cavity_volume = 0;                   // [m^3]
+  double widest_diameter = 0;                 // largest section major diameter [m]
+  double pyloric_diameter = 0;                // inner diameter at the pylorus plane (mean of both axes) [m]
   double cm_thickness = 0, lm_thickness = 0;  // [m]
 };
 

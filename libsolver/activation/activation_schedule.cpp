@@ -31,7 +31,8 @@ void check_plane(const PlaneActivation& p) {
       for (std::size_t i = 0; i < p.times.size(); ++i) {
         if (!std::isfinite(p.times[i]) || (i > 0 && !(p.times[i] > p.times[i - 1])))
           throw std::invalid_argument(who + "ramp times must be finite and strictly increasing");
-        if (!(p.lambda[i] > 0 && p.lambda[i] <= 10)) throw std::invalid_argument(who + "ramp lambda must lie in (0, 10]");
+        if (!(p.lambda[i] > 0 && p.lambda[i] <= 10))
+          throw std::invalid_argument(who + "ramp lambda must lie in (0, 10]");
       }
       break;
   }
@@ -45,7 +46,8 @@ ActivationSchedule::ActivationSchedule(std::vector<PlaneActivation> planes, doub
   for (std::size_t i = 0; i < planes_.size(); ++i) {
     check_plane(planes_[i]);
     int& slot = index_of_plane_[static_cast<std::size_t>(planes_[i].plane)];
-    if (slot >= 0) throw std::invalid_argument("activation plane " + std::to_string(planes_[i].plane) + " listed twice");
+    if (slot >= 0)
+      throw std::invalid_argument("activation plane " + std::to_string(planes_[i].plane) + " listed twice");
     slot = static_cast<int>(i);
   }
 }
@@ -100,10 +102,18 @@ nlohmann::json ActivationSchedule::to_json() const {
   for (const PlaneActivation& p : planes_) {
     nlohmann::json e{{"plane", p.plane}};
     switch (p.law) {
-      case ActivationLaw::Inactive: e["law"] = "inactive"; break;
-      case ActivationLaw::Gaussian: e.update({{"law", "gaussian"}, {"t_a", p.t_a}, {"t_b", p.t_b}, {"r_max", p.r_max}}); break;
-      case ActivationLaw::Hold: e.update({{"law", "hold"}, {"t_a", p.t_a}, {"t_hold", p.t_hold}, {"r_max", p.r_max}}); break;
-      case ActivationLaw::Ramp: e.update({{"law", "ramp"}, {"times", p.times}, {"lambda", p.lambda}}); break;
+      case ActivationLaw::Inactive:
+        e["law"] = "inactive";
+        break;
+      case ActivationLaw::Gaussian:
+        e.update({{"law", "gaussian"}, {"t_a", p.t_a}, {"t_b", p.t_b}, {"r_max", p.r_max}});
+        break;
+      case ActivationLaw::Hold:
+        e.update({{"law", "hold"}, {"t_a", p.t_a}, {"t_hold", p.t_hold}, {"r_max", p.r_max}});
+        break;
+      case ActivationLaw::Ramp:
+        e.update({{"law", "ramp"}, {"times", p.times}, {"lambda", p.lambda}});
+        break;
     }
     list.push_back(e);
   }

@@ -32,13 +32,13 @@ namespace gisim::solver {
 enum class ActivationLaw { Inactive, Gaussian, Hold, Ramp };
 
 struct PlaneActivation {
-  int plane = 0;                    ///< activation plane id (the .vtu's activation_plane)
+  int plane = 0;  ///< activation plane id (the .vtu's activation_plane)
   ActivationLaw law = ActivationLaw::Inactive;
-  double t_a = 0, t_b = 0;          ///< Gaussian window [s]; Hold uses t_a as ramp start
-  double t_hold = 0;                ///< Hold: time from which r = r_max [s]
-  double r_max = 0;                 ///< peak contraction, lambda_min = 1 - r_max, in [0, 1)
-  std::vector<double> times;        ///< Ramp knots [s], strictly increasing
-  std::vector<double> lambda;       ///< Ramp values, each in (0, 10]
+  double t_a = 0, t_b = 0;     ///< Gaussian window [s]; Hold uses t_a as ramp start
+  double t_hold = 0;           ///< Hold: time from which r = r_max [s]
+  double r_max = 0;            ///< peak contraction, lambda_min = 1 - r_max, in [0, 1)
+  std::vector<double> times;   ///< Ramp knots [s], strictly increasing
+  std::vector<double> lambda;  ///< Ramp values, each in (0, 10]
 };
 
 class ActivationSchedule {

@@ -75,7 +75,8 @@ class CsvColumns {
     const std::string where = path_ + ": line " + std::to_string(line_no) + ", column \"" + name + "\": ";
     char* end = nullptr;
     const double x = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size()) throw std::runtime_error(where + "\"" + text + "\" is not a number");
+    if (text.empty() || end != text.c_str() + text.size())
+      throw std::runtime_error(where + "\"" + text + "\" is not a number");
     if (!std::isfinite(x)) throw std::runtime_error(where + "\"" + text + "\" is not finite");
     return x;
   }
@@ -170,9 +171,16 @@ PeristalsisRun read_peristalsis_run(const std::string& dir) {
 PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ActivationSchedule& schedule,
                                              const ReportTolerances& tol) {
   const std::size_t n = run.t_s.size();
-  std::vector<const std::vector<double>*> columns = {
-      &run.step, &run.t_s, &run.wall_s, &run.kinetic_energy_J, &run.cavity_volume_m3, &run.outflow_m3,
-      &run.structure_kinetic_energy_J, &run.elastic_energy_J, &run.min_J, &run.inverted_elements};
+  std::vector<const std::vector<double>*> columns = {&run.step,
+                                                     &run.t_s,
+                                                     &run.wall_s,
+                                                     &run.kinetic_energy_J,
+                                                     &run.cavity_volume_m3,
+                                                     &run.outflow_m3,
+                                                     &run.structure_kinetic_energy_J,
+                                                     &run.elastic_energy_J,
+                                                     &run.min_J,
+                                                     &run.inverted_elements};
   for (const auto& s : run.sections)
     for (const auto* c : {&s.area_m2, &s.axial_mean_m_s, &s.axial_min_m_s, &s.axial_max_m_s}) columns.push_back(c);
   if (n == 0) throw std::invalid_argument("peristalsis report: the run has no rows");
@@ -211,7 +219,8 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
   tr.times_increasing = true;
   double last_timed = -HUGE_VAL;
   for (std::size_t w = 0; w < wave.size(); ++w) {
-    const auto r = static_cast<std::size_t>(std::min_element(relative[w].begin(), relative[w].end()) - relative[w].begin());
+    const auto r =
+        static_cast<std::size_t>(std::min_element(relative[w].begin(), relative[w].end()) - relative[w].begin());
     PlaneWave pw;
     pw.plane = wave[w]->plane;
     pw.t_avg_s = 0.5 * (wave[w]->t_a + wave[w]->t_b);
@@ -307,8 +316,8 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
     }
     if (r + 1 == n) ph.final_total_energy_J = e;
   }
-  ph.pass = ph.all_finite && ph.rows_with_inverted_elements == 0 && ph.min_det_F > 0 &&
-            std::isfinite(ph.max_total_energy_J);
+  ph.pass =
+      ph.all_finite && ph.rows_with_inverted_elements == 0 && ph.min_det_F > 0 && std::isfinite(ph.max_total_energy_J);
 
   // Cost.
   CostReport& cost = rep.cost;
@@ -345,8 +354,12 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
   using nlohmann::json;
   json planes = json::array(), ring = json::array();
   for (const auto& p : rep.travel.planes)
-    planes.push_back({{"plane", p.plane}, {"t_avg_s", p.t_avg_s}, {"t_min_area_s", p.t_min_area_s},
-                      {"lag_s", p.lag_s}, {"min_relative_area", jnum(p.min_relative_area)}, {"timed", p.timed}});
+    planes.push_back({{"plane", p.plane},
+                      {"t_avg_s", p.t_avg_s},
+                      {"t_min_area_s", p.t_min_area_s},
+                      {"lag_s", p.lag_s},
+                      {"min_relative_area", jnum(p.min_relative_area)},
+                      {"timed", p.timed}});
   for (const auto& r : rep.travel.ring)
     ring.push_back({{"plane", r.plane}, {"t_start_s", r.t_start_s}, {"t_end_s", r.t_end_s}});
   const auto& jet = rep.jet;
@@ -366,12 +379,16 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
                  {"cells", s->cells},
                  {"structure_nodes", s->structure_nodes},
                  {"structure_elements", s->structure_elements},
-                 {"seconds", {{"structure_forces_s", s->structure_forces_s}, {"coupling_s", s->coupling_s},
-                              {"fluid_s", s->fluid_s}, {"output_s", s->output_s}}},
-                 {"share_of_stepping", {{"structure_forces", share(s->structure_forces_s)},
-                                        {"coupling", share(s->coupling_s)},
-                                        {"fluid", share(s->fluid_s)},
-                                        {"output", share(s->output_s)}}}});
+                 {"seconds",
+                  {{"structure_forces_s", s->structure_forces_s},
+                   {"coupling_s", s->coupling_s},
+                   {"fluid_s", s->fluid_s},
+                   {"output_s", s->output_s}}},
+                 {"share_of_stepping",
+                  {{"structure_forces", share(s->structure_forces_s)},
+                   {"coupling", share(s->coupling_s)},
+                   {"fluid", share(s->fluid_s)},
+                   {"output", share(s->output_s)}}}});
   }
   return {
       {"run_dir", rep.dir},
@@ -439,8 +456,8 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << ", max |lag| " << num(tr.max_abs_lag_s) << " s).\n\n"
      << "| plane | t_avg [s] | time of min area [s] | lag [s] | min A/A0 | timed |\n|---|---|---|---|---|---|\n";
   for (const auto& p : tr.planes)
-    md << "| " << p.plane << " | " << num(p.t_avg_s) << " | " << num(p.t_min_area_s) << " | " << num(p.lag_s)
-       << " | " << num(p.min_relative_area) << " | " << (p.timed ? "yes" : "no (too weak)") << " |\n";
+    md << "| " << p.plane << " | " << num(p.t_avg_s) << " | " << num(p.t_min_area_s) << " | " << num(p.lag_s) << " | "
+       << num(p.min_relative_area) << " | " << (p.timed ? "yes" : "no (too weak)") << " |\n";
   md << "\nContracting ring (Gaussian plane of smallest A/A0):\n\n| plane | from t [s] | to t [s] |\n|---|---|---|\n";
   for (const auto& r : tr.ring) md << "| " << r.plane << " | " << num(r.t_start_s) << " | " << num(r.t_end_s) << " |\n";
 

@@ -19,11 +19,11 @@ namespace gisim::solver {
 
 /// One section plane's columns of sections.csv, one entry per row.
 struct SectionSeries {
-  int plane = 0;                        ///< plane index 1..14
-  std::vector<double> area_m2;          ///< lumen cross-section area [m^2]
-  std::vector<double> axial_mean_m_s;   ///< mean velocity along the fundus->pylorus normal [m/s]
-  std::vector<double> axial_min_m_s;    ///< smallest (most retrograde) axial velocity [m/s]
-  std::vector<double> axial_max_m_s;    ///< largest axial velocity [m/s]
+  int plane = 0;                       ///< plane index 1..14
+  std::vector<double> area_m2;         ///< lumen cross-section area [m^2]
+  std::vector<double> axial_mean_m_s;  ///< mean velocity along the fundus->pylorus normal [m/s]
+  std::vector<double> axial_min_m_s;   ///< smallest (most retrograde) axial velocity [m/s]
+  std::vector<double> axial_max_m_s;   ///< largest axial velocity [m/s]
 };
 
 /// run_summary.json, written by the solver when a run ends.
@@ -40,14 +40,14 @@ struct RunSummaryRecord {
 struct PeristalsisRun {
   std::string dir;
   std::vector<double> step, t_s, wall_s;
-  std::vector<double> kinetic_energy_J;            ///< fluid kinetic energy [J]
-  std::vector<double> cavity_volume_m3;            ///< volume inside the deformed inner wall [m^3]
-  std::vector<double> outflow_m3;                  ///< cumulative volume out through the cap [m^3]
+  std::vector<double> kinetic_energy_J;  ///< fluid kinetic energy [J]
+  std::vector<double> cavity_volume_m3;  ///< volume inside the deformed inner wall [m^3]
+  std::vector<double> outflow_m3;        ///< cumulative volume out through the cap [m^3]
   std::vector<double> structure_kinetic_energy_J, elastic_energy_J;
-  std::vector<double> min_J;                       ///< smallest det F over the elements
-  std::vector<double> inverted_elements;           ///< count of elements with det F <= 0
-  std::vector<SectionSeries> sections;             ///< by increasing plane index
-  std::optional<RunSummaryRecord> summary;               ///< absent while the run is unfinished
+  std::vector<double> min_J;                ///< smallest det F over the elements
+  std::vector<double> inverted_elements;    ///< count of elements with det F <= 0
+  std::vector<SectionSeries> sections;      ///< by increasing plane index
+  std::optional<RunSummaryRecord> summary;  ///< absent while the run is unfinished
 };
 
 /// Reads a run folder.
@@ -99,18 +99,18 @@ struct RingInterval {
 };
 
 struct TravelObservation {
-  std::vector<PlaneWave> planes;     ///< Gaussian planes present in sections.csv, by index
-  std::vector<RingInterval> ring;    ///< the contracting ring (among Gaussian planes) over time
-  bool times_increasing = false;     ///< t_min_area strictly increasing with the plane index (timed planes)
-  double max_abs_lag_s = 0;          ///< over the timed planes
+  std::vector<PlaneWave> planes;   ///< Gaussian planes present in sections.csv, by index
+  std::vector<RingInterval> ring;  ///< the contracting ring (among Gaussian planes) over time
+  bool times_increasing = false;   ///< t_min_area strictly increasing with the plane index (timed planes)
+  double max_abs_lag_s = 0;        ///< over the timed planes
   double lag_tolerance_s = 0;
   double min_contraction = 0;
   int timed_planes = 0;
-  bool pass = false;                 ///< at least two timed planes, increasing, every |lag| < tolerance
+  bool pass = false;  ///< at least two timed planes, increasing, every |lag| < tolerance
 };
 
 struct JetObservation {
-  double peak_retrograde_speed_m_s = 0;   ///< max over rows of -axial_mean at the ring [m/s]
+  double peak_retrograde_speed_m_s = 0;  ///< max over rows of -axial_mean at the ring [m/s]
   double peak_retrograde_time_s = 0;
   int peak_retrograde_plane = 0;
   double peak_retrograde_min_speed_m_s = 0;  ///< max over rows and Gaussian planes of -axial_min
@@ -124,30 +124,30 @@ struct JetObservation {
 
 struct OutflowObservation {
   double initial_volume_m3 = 0, final_volume_m3 = 0, volume_change_m3 = 0;
-  double outflow_m3 = 0;                  ///< cumulative outflow of the last row [m^3]
-  double outflow_fraction = 0;            ///< outflow_m3 / initial_volume_m3
-  double balance_error_m3 = 0;            ///< |volume_change + outflow|
-  double balance_error_relative = 0;      ///< ... / max(|volume_change|, |outflow|) (0 if both 0)
+  double outflow_m3 = 0;              ///< cumulative outflow of the last row [m^3]
+  double outflow_fraction = 0;        ///< outflow_m3 / initial_volume_m3
+  double balance_error_m3 = 0;        ///< |volume_change + outflow|
+  double balance_error_relative = 0;  ///< ... / max(|volume_change|, |outflow|) (0 if both 0)
   double balance_error_relative_to_initial_volume = 0;
   double balance_tolerance = 0;
-  bool pass = false;                      ///< outflow > 0 and balance_error_relative <= tolerance
+  bool pass = false;  ///< outflow > 0 and balance_error_relative <= tolerance
 };
 
 struct PhysicalObservation {
-  bool all_finite = false;          ///< every value of the run's columns
+  bool all_finite = false;  ///< every value of the run's columns
   long rows_with_inverted_elements = 0;
   double max_inverted_elements = 0;
   double min_det_F = 0, min_det_F_time_s = 0;
   double max_total_energy_J = 0, max_total_energy_time_s = 0;  ///< elastic + structure KE + fluid KE
   double final_total_energy_J = 0;
-  bool pass = false;                ///< finite, no inverted element, min det F > 0, energy finite
+  bool pass = false;  ///< finite, no inverted element, min det F > 0, energy finite
 };
 
 struct CostReport {
-  bool from_run_summary = false;   ///< else from diagnostics.csv's wall_s
-  long steps = 0;                  ///< time steps taken
-  double wall_s = 0;               ///< wall time of the run (so far) [s]
-  double wall_per_step_s = 0;      ///< stepping wall time per step (setup excluded) [s]
+  bool from_run_summary = false;            ///< else from diagnostics.csv's wall_s
+  long steps = 0;                           ///< time steps taken
+  double wall_s = 0;                        ///< wall time of the run (so far) [s]
+  double wall_per_step_s = 0;               ///< stepping wall time per step (setup excluded) [s]
   std::optional<RunSummaryRecord> summary;  ///< the rest of run_summary.json, when present
 };
 

@@ -60,10 +60,17 @@ json shape_json(const Shape& s) {
   auto v = [](const Eigen::Vector3d& x) { return json::array({x[0], x[1], x[2]}); };
   switch (s.type) {
     case Shape::Type::HalfSpace:
-      return {{"type", "half_space"}, {"point", v(s.point)}, {"normal", v(s.normal)}, {"amplitude", s.amplitude}, {"wavenumber", v(s.wavenumber)}};
-    case Shape::Type::Sphere: return {{"type", "sphere"}, {"center", v(s.point)}, {"radius", s.radius}};
-    case Shape::Type::Box: return {{"type", "box"}, {"lower", v(s.point)}, {"upper", v(s.point2)}};
-    case Shape::Type::Capsule: return {{"type", "capsule"}, {"a", v(s.point)}, {"b", v(s.point2)}, {"radius", s.radius}};
+      return {{"type", "half_space"},
+              {"point", v(s.point)},
+              {"normal", v(s.normal)},
+              {"amplitude", s.amplitude},
+              {"wavenumber", v(s.wavenumber)}};
+    case Shape::Type::Sphere:
+      return {{"type", "sphere"}, {"center", v(s.point)}, {"radius", s.radius}};
+    case Shape::Type::Box:
+      return {{"type", "box"}, {"lower", v(s.point)}, {"upper", v(s.point2)}};
+    case Shape::Type::Capsule:
+      return {{"type", "capsule"}, {"a", v(s.point)}, {"b", v(s.point2)}, {"radius", s.radius}};
     case Shape::Type::Union:
     case Shape::Type::Difference: {
       json of = json::array();
@@ -94,11 +101,14 @@ StructureSettings parse_structure(JsonReader st, const std::string& source) {
     return parse_block(st.object(key));
   };
   if (st.has("materials")) s.materials = file_or_block("materials", parse_material_table, load_material_table);
-  if (st.has("activation")) s.activation = file_or_block("activation", ActivationSchedule::from_json, ActivationSchedule::load);
+  if (st.has("activation"))
+    s.activation = file_or_block("activation", ActivationSchedule::from_json, ActivationSchedule::load);
   JsonReader cp = st.object_or_empty("coupling");
-  s.coupling.kernel = parse_delta_kernel(cp.choice("kernel", to_string(s.coupling.kernel), {"IB_4", "IB_3", "BSPLINE_3"}));
+  s.coupling.kernel =
+      parse_delta_kernel(cp.choice("kernel", to_string(s.coupling.kernel), {"IB_4", "IB_3", "BSPLINE_3"}));
   s.coupling.point_density = cp.number("point_density", s.coupling.point_density, between(0.5, 10));
-  s.coupling.mass = cp.choice("mass", s.coupling.mass == MassKind::Lumped ? "lumped" : "consistent", {"consistent", "lumped"}) == "lumped"
+  s.coupling.mass = cp.choice("mass", s.coupling.mass == MassKind::Lumped ? "lumped" : "consistent",
+                              {"consistent", "lumped"}) == "lumped"
                         ? MassKind::Lumped
                         : MassKind::Consistent;
   cp.finish();
@@ -107,7 +117,8 @@ StructureSettings parse_structure(JsonReader st, const std::string& source) {
   if (st.has("sections")) {
     s.sections = resolve_path(source, st.text("sections"));
     if (!std::filesystem::is_regular_file(s.sections))
-      st.fail("sections", json(s.sections), "no such file (a stomach-geom planes.json, relative to the case file's folder)");
+      st.fail("sections", json(s.sections),
+              "no such file (a stomach-geom planes.json, relative to the case file's folder)");
   }
   st.finish();
   return s;
@@ -138,7 +149,8 @@ Case parse_case(const json& j, const std::string& source) {
     if (!c.structure) grid.fail("spacing", "sizes the grid around the structure: needs a \"structure\" block");
     if (margin < 3 * h) grid.fail("margin", "must be at least 3 cells (3 * spacing): the delta kernel reaches 2 cells");
     const StructureMesh mesh = read_structure_vtu(c.structure->mesh);
-    const Eigen::Vector3d lo = mesh.mesh.nodes.colwise().minCoeff().transpose(), hi = mesh.mesh.nodes.colwise().maxCoeff().transpose();
+    const Eigen::Vector3d lo = mesh.mesh.nodes.colwise().minCoeff().transpose(),
+                          hi = mesh.mesh.nodes.colwise().maxCoeff().transpose();
     for (int d = 0; d < 3; ++d) {
       const double lower = h * std::floor((lo[d] - margin) / h), upper = h * std::ceil((hi[d] + margin) / h);
       f.grid.n[d] = int(std::lround((upper - lower) / h));
@@ -161,8 +173,8 @@ Case parse_case(const json& j, const std::string& source) {
       f.grid.lower[d] = lower[d];
     }
     if (std::abs(h[1] - h[0]) > 1e-9 * h[0] || std::abs(h[2] - h[0]) > 1e-9 * h[0])
-      grid.fail("upper", "cells must be cubes: (upper - lower) / cells must be equal in x, y, z (got " + std::to_string(h[0]) + ", " +
-                             std::to_string(h[1]) + ", " + std::to_string(h[2]) + " m)");
+      grid.fail("upper", "cells must be cubes: (upper - lower) / cells must be equal in x, y, z (got " +
+                             std::to_string(h[0]) + ", " + std::to_string(h[1]) + ", " + std::to_string(h[2]) + " m)");
     f.grid.h = h[0];
   }
   grid.finish();
@@ -176,9 +188,11 @@ Case parse_case(const json& j, const std::string& source) {
     ph.finish();
   }
   fluids.finish();
-  const double ratio = std::max(f.fluids[0].density, f.fluids[1].density) / std::min(f.fluids[0].density, f.fluids[1].density);
+  const double ratio =
+      std::max(f.fluids[0].density, f.fluids[1].density) / std::min(f.fluids[0].density, f.fluids[1].density);
   if (ratio > 1000 * (1 + 1e-12))
-    fail_at("fluids.inside.density", j["fluids"]["inside"]["density"], "density ratio " + std::to_string(ratio) + " exceeds the supported 1000");
+    fail_at("fluids.inside.density", j["fluids"]["inside"]["density"],
+            "density ratio " + std::to_string(ratio) + " exceeds the supported 1000");
 
   f.gravity = root.vector3("gravity", f.gravity, between(-1e6, 1e6, "m/s^2"));
 
@@ -193,7 +207,8 @@ Case parse_case(const json& j, const std::string& source) {
     for (int s = 0; s < 2; ++s) {
       JsonReader b = bcs.object_or_empty(kFaceNames[d][s]);
       BoundaryFace& face = f.boundaries.side[d][s];
-      const std::string type = b.choice("type", to_string(face.kind), {"no_slip", "free_slip", "periodic", "inflow", "outflow"});
+      const std::string type =
+          b.choice("type", to_string(face.kind), {"no_slip", "free_slip", "periodic", "inflow", "outflow"});
       if (type == "no_slip") face.kind = BoundaryKind::NoSlip;
       if (type == "free_slip") face.kind = BoundaryKind::FreeSlip;
       if (type == "periodic") face.kind = BoundaryKind::Periodic;
@@ -207,11 +222,13 @@ Case parse_case(const json& j, const std::string& source) {
       b.finish();
     }
   for (int d = 0; d < 3; ++d)
-    if ((f.boundaries.side[d][0].kind == BoundaryKind::Periodic) != (f.boundaries.side[d][1].kind == BoundaryKind::Periodic))
+    if ((f.boundaries.side[d][0].kind == BoundaryKind::Periodic) !=
+        (f.boundaries.side[d][1].kind == BoundaryKind::Periodic))
       fail_at(bcs.path_of(kFaceNames[d][0]) + ".type", json(to_string(f.boundaries.side[d][0].kind)),
               std::string("periodic must be set on both ") + kFaceNames[d][0] + " and " + kFaceNames[d][1]);
   if (any_inflow && !any_outflow)
-    fail_at(bcs.path(), json("inflow without outflow"), "an inflow face needs at least one outflow face to carry the flux");
+    fail_at(bcs.path(), json("inflow without outflow"),
+            "an inflow face needs at least one outflow face to carry the flux");
   bcs.finish();
 
   JsonReader time = root.object_or_empty("time");
@@ -224,7 +241,8 @@ Case parse_case(const json& j, const std::string& source) {
 
   JsonReader ls = root.object_or_empty("level_set");
   f.reinit_interval = int(ls.integer("reinit_interval", f.reinit_interval, 0, 1000000));
-  f.interface_half_width_cells = ls.number("interface_half_width_cells", f.interface_half_width_cells, between(0.5, 10));
+  f.interface_half_width_cells =
+      ls.number("interface_half_width_cells", f.interface_half_width_cells, between(0.5, 10));
   ls.finish();
 
   JsonReader pr = root.object_or_empty("pressure");
@@ -246,8 +264,8 @@ Case parse_case(const json& j, const std::string& source) {
     const double lo = f.grid.lower[a], hi = lo + f.grid.h * f.grid.n[a];
     c.output.png_position = png.number("position", 0.5 * (lo + hi), between(lo, hi, "m"));
     const std::string field = png.choice("field", "density", {"density", "speed", "pressure", "level_set"});
-    c.output.png_field = field == "density" ? SliceField::Density
-                         : field == "speed" ? SliceField::Speed
+    c.output.png_field = field == "density"    ? SliceField::Density
+                         : field == "speed"    ? SliceField::Speed
                          : field == "pressure" ? SliceField::Pressure
                                                : SliceField::LevelSet;
     png.finish();
@@ -258,7 +276,8 @@ Case parse_case(const json& j, const std::string& source) {
     c.output.midplane_axis = mp.choice("axis", axes[c.output.midplane_axis], {"x", "y", "z"})[0] - 'x';
     const int a = c.output.midplane_axis;
     const double lo = f.grid.lower[a], hi = lo + f.grid.h * f.grid.n[a];
-    c.output.midplane_position = mp.number("position", 0.5 * (lo + hi), between(lo, hi * (1 - 1e-12) + lo * 1e-12, "m"));
+    c.output.midplane_position =
+        mp.number("position", 0.5 * (lo + hi), between(lo, hi * (1 - 1e-12) + lo * 1e-12, "m"));
     mp.finish();
   }
   out.finish();
@@ -292,9 +311,11 @@ json to_json(const Case& c) {
       j["boundaries"][kFaceNames[d][s]] = face;
     }
   j["time"] = {{"end", c.end_time}, {"cfl", f.cfl}, {"dt_max", f.dt_max}, {"max_steps", c.max_steps}};
-  j["level_set"] = {{"reinit_interval", f.reinit_interval}, {"interface_half_width_cells", f.interface_half_width_cells}};
+  j["level_set"] = {{"reinit_interval", f.reinit_interval},
+                    {"interface_half_width_cells", f.interface_half_width_cells}};
   j["pressure"] = {{"tolerance", f.poisson_tolerance}, {"max_iterations", f.poisson_max_iterations}};
-  j["output"] = {{"interval", c.output.interval}, {"checkpoint_steps", c.output.checkpoint_steps},
+  j["output"] = {{"interval", c.output.interval},
+                 {"checkpoint_steps", c.output.checkpoint_steps},
                  {"checkpoint_seconds", c.output.checkpoint_seconds}};
   if (c.output.png_slice) {
     const char* fields[4] = {"density", "speed", "pressure", "level_set"};
@@ -303,7 +324,8 @@ json to_json(const Case& c) {
                                 {"field", fields[int(c.output.png_field)]}};
   }
   if (c.output.midplane)
-    j["output"]["midplane"] = {{"axis", std::string(1, char('x' + c.output.midplane_axis))}, {"position", c.output.midplane_position}};
+    j["output"]["midplane"] = {{"axis", std::string(1, char('x' + c.output.midplane_axis))},
+                               {"position", c.output.midplane_position}};
   j["limits"] = {{"max_velocity", f.max_velocity}};
   if (c.structure) {
     const StructureSettings& s = *c.structure;

@@ -22,37 +22,37 @@ namespace gisim::solver {
 using CaseError = core::InputError;
 
 struct OutputSettings {
-  double interval = 0;          ///< simulated seconds between field outputs (0: first and last only)
-  long checkpoint_steps = 0;    ///< steps between checkpoints (0: none by count)
-  double checkpoint_seconds = 0;///< wall seconds between checkpoints (0: none by time)
-  bool png_slice = false;       ///< also write a PNG of one slice at every field output
-  int png_axis = 1;             ///< slice normal: 0 x, 1 y, 2 z
-  double png_position = 0;      ///< slice position along the normal [m]
+  double interval = 0;            ///< simulated seconds between field outputs (0: first and last only)
+  long checkpoint_steps = 0;      ///< steps between checkpoints (0: none by count)
+  double checkpoint_seconds = 0;  ///< wall seconds between checkpoints (0: none by time)
+  bool png_slice = false;         ///< also write a PNG of one slice at every field output
+  int png_axis = 1;               ///< slice normal: 0 x, 1 y, 2 z
+  double png_position = 0;        ///< slice position along the normal [m]
   SliceField png_field = SliceField::Density;
-  bool midplane = false;        ///< also write a gnuplot-ready mid-plane frame (io/midplane_frame.hpp)
-  int midplane_axis = 1;        ///< its normal: 0 x, 1 y, 2 z
-  double midplane_position = 0; ///< [m]
+  bool midplane = false;         ///< also write a gnuplot-ready mid-plane frame (io/midplane_frame.hpp)
+  int midplane_axis = 1;         ///< its normal: 0 x, 1 y, 2 z
+  double midplane_position = 0;  ///< [m]
 };
 
 /// The immersed elastic structure (IBFE) of a case; paths are resolved against the case
 /// file's folder.
 struct StructureSettings {
-  std::string mesh;                        ///< fiber .vtu of fiber-assign
-  MaterialTable materials;                 ///< per layer (defaults: the paper's CM/LM constants)
-  ActivationSchedule activation;           ///< lambda(t) per activation plane (default: none)
-  IBFEOptions coupling;                    ///< kernel, interaction point density, mass
-  double cfl = 0.5;                        ///< dt <= cfl * h / c_structure
+  std::string mesh;                                 ///< fiber .vtu of fiber-assign
+  MaterialTable materials;                          ///< per layer (defaults: the paper's CM/LM constants)
+  ActivationSchedule activation;                    ///< lambda(t) per activation plane (default: none)
+  IBFEOptions coupling;                             ///< kernel, interaction point density, mass
+  double cfl = 0.5;                                 ///< dt <= cfl * h / c_structure
   std::vector<std::string> cavity_layers = {"CM"};  ///< layers bounding the cavity (empty: no cavity diagnostics)
-  std::string sections;                    ///< stomach-geom planes.json for lumen sections ("" none)
+  std::string sections;                             ///< stomach-geom planes.json for lumen sections ("" none)
 };
 
 struct Case {
-  std::string source;                 ///< file the case came from (for messages)
+  std::string source;  ///< file the case came from (for messages)
   FlowParameters flow;
-  Shape shape;                        ///< initial inside phase
+  Shape shape;  ///< initial inside phase
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
-  double end_time = 0;                ///< [s]
-  long max_steps = 0;                 ///< 0: unlimited
+  double end_time = 0;  ///< [s]
+  long max_steps = 0;   ///< 0: unlimited
   OutputSettings output;
   std::optional<StructureSettings> structure;
 };

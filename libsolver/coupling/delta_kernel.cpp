@@ -6,9 +6,12 @@ namespace gisim::solver {
 
 std::string to_string(DeltaKernel kernel) {
   switch (kernel) {
-    case DeltaKernel::IB_4: return "IB_4";
-    case DeltaKernel::IB_3: return "IB_3";
-    case DeltaKernel::BSPLINE_3: return "BSPLINE_3";
+    case DeltaKernel::IB_4:
+      return "IB_4";
+    case DeltaKernel::IB_3:
+      return "IB_3";
+    case DeltaKernel::BSPLINE_3:
+      return "BSPLINE_3";
   }
   return "?";
 }

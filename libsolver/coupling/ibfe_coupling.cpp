@@ -94,8 +94,8 @@ IBFEStepReport IBFECoupling::move(double dt, const FaceField& average) {
   report_.inverted = health.inverted;
   if (health.inverted > 0) {
     std::ostringstream msg;
-    msg << "IBFE: " << health.inverted << " structure elements inverted (det F <= 0) at t = "
-        << fluid_.state().time << " s; reduce dt below structure_dt()";
+    msg << "IBFE: " << health.inverted << " structure elements inverted (det F <= 0) at t = " << fluid_.state().time
+        << " s; reduce dt below structure_dt()";
     throw std::runtime_error(msg.str());
   }
   return report_;

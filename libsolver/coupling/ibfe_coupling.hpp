@@ -35,11 +35,11 @@ struct IBFEOptions {
 };
 
 struct IBFEStepReport {
-  StepReport fluid;                ///< the flow solver's report of the step
+  StepReport fluid;  ///< the flow solver's report of the step
   Eigen::Index interaction_points = 0;
-  int projection_iterations = 0;   ///< largest CG iteration count of the step
-  double min_J = 0;                ///< at X^{n+1}
-  Eigen::Index inverted = 0;       ///< elements with det F <= 0 at X^{n+1}
+  int projection_iterations = 0;  ///< largest CG iteration count of the step
+  double min_J = 0;               ///< at X^{n+1}
+  Eigen::Index inverted = 0;      ///< elements with det F <= 0 at X^{n+1}
 };
 
 /// Seconds spent in each part of step() since construction.
@@ -111,7 +111,7 @@ class IBFECoupling : public ForceSource {
   L2Projection projection_;
   MacInteraction interaction_;
   geom::Points3 x_, u_, x_half_, nodal_force_, force_density_, point_force_, point_velocity_, rhs_;
-  FaceField force_;                              ///< spread force density [N/m^3]
+  FaceField force_;                                 ///< spread force density [N/m^3]
   FaceField previous_velocity_, average_velocity_;  ///< step() only
   Eigen::VectorXd J_, stretch_;
   PressureLoad load_;

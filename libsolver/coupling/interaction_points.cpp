@@ -57,7 +57,8 @@ InteractionPoints::InteractionPoints(const geom::Tets& tets, Eigen::Index node_c
 
 void InteractionPoints::update(const geom::Points3& x, double h, double point_density) {
   if (x.rows() != node_count_) throw std::invalid_argument("InteractionPoints::update: x has the wrong number of rows");
-  if (!(h > 0) || !(point_density > 0)) throw std::invalid_argument("InteractionPoints::update: h and point_density must be positive");
+  if (!(h > 0) || !(point_density > 0))
+    throw std::invalid_argument("InteractionPoints::update: h and point_density must be positive");
   const Eigen::Index m = tets_.rows();
   int largest = 1;
   Eigen::Index bad = -1;
@@ -68,8 +69,10 @@ void InteractionPoints::update(const geom::Points3& x, double h, double point_de
       for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (x.row(tets_(e, a)) - x.row(tets_(e, b))).norm());
     const double want = std::ceil(point_density * longest / (2 * h));
     int n = 1;
-    if (!(want <= kMaxSubdivision)) bad = std::max(bad, e);
-    else n = std::max(1, static_cast<int>(want));
+    if (!(want <= kMaxSubdivision))
+      bad = std::max(bad, e);
+    else
+      n = std::max(1, static_cast<int>(want));
     order_[static_cast<std::size_t>(e)] = n;
     largest = std::max(largest, n);
   }
@@ -102,7 +105,8 @@ void InteractionPoints::update(const geom::Points3& x, double h, double point_de
 }
 
 void InteractionPoints::values_from_nodal(const geom::Points3& nodal, geom::Points3& at_points) const {
-  if (nodal.rows() != node_count_) throw std::invalid_argument("values_from_nodal: nodal field has the wrong number of rows");
+  if (nodal.rows() != node_count_)
+    throw std::invalid_argument("values_from_nodal: nodal field has the wrong number of rows");
   const Eigen::Index m = tets_.rows();
   at_points.resize(count(), 3);
 #pragma omp parallel for schedule(static) if (m >= kThreadedMinElements)

@@ -96,8 +96,8 @@ Eigen::Index MacInteraction::first_point_outside(const geom::Points3& X) const {
 
 void MacInteraction::throw_outside(const geom::Points3& X, Eigen::Index q) const {
   std::ostringstream msg;
-  msg << "IB interaction: point " << q << " at (" << X(q, 0) << ", " << X(q, 1) << ", " << X(q, 2)
-      << ") m has a " << to_string(kernel_) << " stencil outside the grid's stored faces (keep the structure "
+  msg << "IB interaction: point " << q << " at (" << X(q, 0) << ", " << X(q, 1) << ", " << X(q, 2) << ") m has a "
+      << to_string(kernel_) << " stencil outside the grid's stored faces (keep the structure "
       << "at least " << kernel_width(kernel_) / 2 << " cells inside the domain)";
   throw std::runtime_error(msg.str());
 }
@@ -131,7 +131,8 @@ void MacInteraction::interpolate(const FaceField& u, const geom::Points3& X, geo
 void MacInteraction::spread(const geom::Points3& X, const geom::Points3& F, FaceField& f) {
   if (F.rows() != X.rows()) throw std::invalid_argument("MacInteraction::spread: X and F need the same number of rows");
   for (int c = 0; c < 3; ++c)
-    if (f.c[c].size() != grid_.size()) throw std::invalid_argument("MacInteraction::spread: f does not have the grid's shape");
+    if (f.c[c].size() != grid_.size())
+      throw std::invalid_argument("MacInteraction::spread: f does not have the grid's shape");
   const Eigen::Index q_bad = first_point_outside(X);
   if (q_bad >= 0) throw_outside(X, q_bad);
 
@@ -146,7 +147,8 @@ void MacInteraction::spread(const geom::Points3& X, const geom::Points3& F, Face
   for (Eigen::Index q = 0; q < count; ++q) ++slab_start_[static_cast<std::size_t>(slab_of(q)) + 1];
   for (int s = 0; s < slab_count_; ++s) slab_start_[s + 1] += slab_start_[s];
   slab_fill_.assign(slab_start_.begin(), slab_start_.end() - 1);
-  for (Eigen::Index q = 0; q < count; ++q) slab_points_[static_cast<std::size_t>(slab_fill_[slab_of(q)]++)] = static_cast<int>(q);
+  for (Eigen::Index q = 0; q < count; ++q)
+    slab_points_[static_cast<std::size_t>(slab_fill_[slab_of(q)]++)] = static_cast<int>(q);
 
   const int width = kernel_width(kernel_);
   const double inv_volume = 1 / grid_.cell_volume();

@@ -14,12 +14,18 @@ namespace gisim::solver {
 
 std::string to_string(DtLimit limit) {
   switch (limit) {
-    case DtLimit::Advection: return "advection";
-    case DtLimit::Viscous: return "viscous";
-    case DtLimit::Gravity: return "gravity";
-    case DtLimit::Maximum: return "dt_max";
-    case DtLimit::EndTime: return "end_time";
-    case DtLimit::Structure: return "structure";
+    case DtLimit::Advection:
+      return "advection";
+    case DtLimit::Viscous:
+      return "viscous";
+    case DtLimit::Gravity:
+      return "gravity";
+    case DtLimit::Maximum:
+      return "dt_max";
+    case DtLimit::EndTime:
+      return "end_time";
+    case DtLimit::Structure:
+      return "structure";
   }
   return "?";
 }
@@ -103,7 +109,8 @@ void FlowSolver::density_at_cells(Field& rho) const {
   const double eps = par_.interface_half_width_cells * par_.grid.h;
   const double r_in = par_.fluids[0].density, r_out = par_.fluids[1].density;
   const Field& phi = state_.level_set;
-  for_each_entry(par_.grid, [&](std::ptrdiff_t i) { rho[i] = r_in + (r_out - r_in) * smoothed_heaviside(phi[i], eps); });
+  for_each_entry(par_.grid,
+                 [&](std::ptrdiff_t i) { rho[i] = r_in + (r_out - r_in) * smoothed_heaviside(phi[i], eps); });
 }
 
 void FlowSolver::viscosity_at_cells(Field& mu) const { cell_viscosity(state_.level_set, mu); }
@@ -170,8 +177,10 @@ void FlowSolver::check_state(const char* where) const {
           worst = std::max(worst, std::abs(v));
         }
     std::ostringstream msg;
-    if (!finite) msg << "non-finite " << names[c];
-    else if (worst > par_.max_velocity) msg << names[c] << " |u| = " << worst << " m/s exceeds limits.max_velocity = " << par_.max_velocity << " m/s";
+    if (!finite)
+      msg << "non-finite " << names[c];
+    else if (worst > par_.max_velocity)
+      msg << names[c] << " |u| = " << worst << " m/s exceeds limits.max_velocity = " << par_.max_velocity << " m/s";
     if (!msg.str().empty())
       throw std::runtime_error("step " + std::to_string(state_.step) + " (" + where + "): " + msg.str());
   }
@@ -180,7 +189,8 @@ void FlowSolver::check_state(const char* where) const {
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(g.size()); ++i)
     finite = finite && std::isfinite(state_.pressure[i]) && std::isfinite(state_.level_set[i]);
   if (!finite)
-    throw std::runtime_error("step " + std::to_string(state_.step) + " (" + where + "): non-finite pressure or level set");
+    throw std::runtime_error("step " + std::to_string(state_.step) + " (" + where +
+                             "): non-finite pressure or level set");
 }
 
 void FlowSolver::add_force_source(const ForceSource& source) { force_sources_.push_back(&source); }
@@ -294,7 +304,8 @@ StepReport FlowSolver::step(double dt) {
     const std::ptrdiff_t sc = g.stride(c);
     double* u = s.velocity.c[c].data();
     const double* beta = rhs_rho_.c[c].data();
-    for_each_face(g, unknowns_[c], [&](int, int, int, std::ptrdiff_t i) { u[i] -= dt * beta[i] * (q[i] - q[i - sc]) * inv_h; });
+    for_each_face(g, unknowns_[c],
+                  [&](int, int, int, std::ptrdiff_t i) { u[i] -= dt * beta[i] * (q[i] - q[i - sc]) * inv_h; });
   }
   fill_velocity_ghosts(g, bc, s.velocity);
   for_each_cell(g, [&](std::ptrdiff_t i) { s.pressure[i] += q[i]; });
@@ -336,7 +347,8 @@ PoissonStats FlowSolver::initialise_pressure() {
     for (int a = 0; a < 3; ++a) d += rhs_m_.c[a][i + g.stride(a)] - rhs_m_.c[a][i];
     div_[i] = d * inv_h;
   });
-  const PoissonStats stats = poisson_->solve(rhs_rho_, div_, state_.pressure, par_.poisson_tolerance, par_.poisson_max_iterations);
+  const PoissonStats stats =
+      poisson_->solve(rhs_rho_, div_, state_.pressure, par_.poisson_tolerance, par_.poisson_max_iterations);
   fill_pressure_ghosts(g, bc, state_.pressure);
   return stats;
 }

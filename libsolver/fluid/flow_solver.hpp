@@ -33,22 +33,22 @@
 namespace gisim::solver {
 
 struct FluidProperties {
-  double density = 1000;   ///< [kg/m^3]
-  double viscosity = 1e-3; ///< dynamic viscosity [Pa s]
+  double density = 1000;    ///< [kg/m^3]
+  double viscosity = 1e-3;  ///< dynamic viscosity [Pa s]
 };
 
 struct FlowParameters {
   Grid grid;
   Boundaries boundaries;
-  std::array<FluidProperties, 2> fluids;              ///< [0] inside (phi < 0), [1] outside
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81); ///< [m/s^2]
-  double cfl = 0.5;                                   ///< advective Courant number (also scales the other limits)
-  double dt_max = 1e-2;                               ///< [s]
-  double interface_half_width_cells = 1.5;            ///< Heaviside half-width in cells
-  int reinit_interval = 10;                           ///< steps between reinitialisations (0: never)
-  double poisson_tolerance = 1e-9;                    ///< relative residual
+  std::array<FluidProperties, 2> fluids;                   ///< [0] inside (phi < 0), [1] outside
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< [m/s^2]
+  double cfl = 0.5;                                        ///< advective Courant number (also scales the other limits)
+  double dt_max = 1e-2;                                    ///< [s]
+  double interface_half_width_cells = 1.5;                 ///< Heaviside half-width in cells
+  int reinit_interval = 10;                                ///< steps between reinitialisations (0: never)
+  double poisson_tolerance = 1e-9;                         ///< relative residual
   int poisson_max_iterations = 200;
-  double max_velocity = 100;                          ///< [m/s] runaway guard
+  double max_velocity = 100;  ///< [m/s] runaway guard
 };
 
 /// Which bound set the time step.
@@ -63,10 +63,10 @@ struct StepReport {
 };
 
 struct Diagnostics {
-  double kinetic_energy = 0;                 ///< [J]
-  double max_speed = 0;                      ///< max face |u_c| [m/s]
-  double max_divergence = 0;                 ///< [1/s]
-  std::array<PhaseMeasure, 2> phases;        ///< inside, outside
+  double kinetic_energy = 0;           ///< [J]
+  double max_speed = 0;                ///< max face |u_c| [m/s]
+  double max_divergence = 0;           ///< [1/s]
+  std::array<PhaseMeasure, 2> phases;  ///< inside, outside
 };
 
 /// Seconds spent in each part of step() since construction.
@@ -79,7 +79,7 @@ struct FlowState {
   double time = 0;
   long step = 0;
   bool has_previous_velocity = false;
-  double previous_dt = 0;    ///< [s] step from previous_velocity to velocity
+  double previous_dt = 0;  ///< [s] step from previous_velocity to velocity
   FaceField velocity, previous_velocity;
   Field pressure, level_set;
   Field pressure_increment;  ///< last projection's q [Pa]: the next solve's first guess

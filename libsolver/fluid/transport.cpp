@@ -9,15 +9,14 @@ double cui_face_value(double U, double C, double D) {
   // with s = sign(D - U), num = s (C - U) and den = |D - U|, c <= x  <=>  num <= x den.
   const double range = D - U;
   const double num = range >= 0 ? C - U : U - C, den = std::abs(range);
-  if (num <= 0 || num > den) return C;                // local extremum: first-order upwind
-  if (13 * num <= 2 * den) return U + 3 * (C - U);    // c in (0, 2/13]
+  if (num <= 0 || num > den) return C;                     // local extremum: first-order upwind
+  if (13 * num <= 2 * den) return U + 3 * (C - U);         // c in (0, 2/13]
   if (5 * num <= 4 * den) return (5 * C + 2 * D - U) / 6;  // cubic upwind: 5/6 C + 1/3 D - 1/6 U
-  return D;                                           // c in (4/5, 1]
+  return D;                                                // c in (4/5, 1]
 }
 
-void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& a,
-                    const FaceField& rho, const FaceField& u, Field& flux_rho, Field& flux_m, FaceField& rhs_rho,
-                    FaceField& rhs_m) {
+void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& a, const FaceField& rho,
+                    const FaceField& u, Field& flux_rho, Field& flux_m, FaceField& rhs_rho, FaceField& rhs_m) {
   const double inv_h = 1.0 / grid.h;
   for (int c = 0; c < 3; ++c) {
     const FaceBox& box = unknowns[c];

@@ -19,8 +19,7 @@ double cui_face_value(double U, double C, double D);
 /// staggered control volumes, and rho* [kg/m^3], u* [m/s] are CUI-upwinded values of
 /// the face density rho and face velocity u. All ghosts must be filled.
 /// flux_rho and flux_m are scratch fields of the storage shape.
-void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& a,
-                    const FaceField& rho, const FaceField& u, Field& flux_rho, Field& flux_m, FaceField& rhs_rho,
-                    FaceField& rhs_m);
+void convective_rhs(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& a, const FaceField& rho,
+                    const FaceField& u, Field& flux_rho, Field& flux_m, FaceField& rhs_rho, FaceField& rhs_m);
 
 }  // namespace gisim::solver

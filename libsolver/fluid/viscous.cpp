@@ -2,8 +2,8 @@
 
 namespace gisim::solver {
 
-void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u,
-                       const Field& mu, FaceField& rhs) {
+void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u, const Field& mu,
+                       FaceField& rhs) {
   const double inv_h = 1.0 / grid.h, inv_h2 = inv_h * inv_h;
   for (int c = 0; c < 3; ++c) {
     const std::ptrdiff_t sc = grid.stride(c);

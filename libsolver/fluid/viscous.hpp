@@ -11,7 +11,7 @@ namespace gisim::solver {
 /// component. u [m/s] on faces, mu [Pa s] at cells, both with ghosts filled. Normal
 /// stresses use cell viscosities, shear stresses the mean of the four cells around
 /// each edge (second-order, conservative face-to-face stress exchange).
-void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u,
-                       const Field& mu, FaceField& rhs);
+void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u, const Field& mu,
+                       FaceField& rhs);
 
 }  // namespace gisim::solver

@@ -4,11 +4,16 @@ namespace gisim::solver {
 
 std::string to_string(BoundaryKind kind) {
   switch (kind) {
-    case BoundaryKind::NoSlip: return "no_slip";
-    case BoundaryKind::FreeSlip: return "free_slip";
-    case BoundaryKind::Periodic: return "periodic";
-    case BoundaryKind::Inflow: return "inflow";
-    case BoundaryKind::Outflow: return "outflow";
+    case BoundaryKind::NoSlip:
+      return "no_slip";
+    case BoundaryKind::FreeSlip:
+      return "free_slip";
+    case BoundaryKind::Periodic:
+      return "periodic";
+    case BoundaryKind::Inflow:
+      return "inflow";
+    case BoundaryKind::Outflow:
+      return "outflow";
   }
   return "?";
 }
@@ -62,8 +67,8 @@ void fill_direction(const Grid& grid, const Boundaries& bc, int d, bool on_faces
       if (set_boundary_face && high == Rule::Odd) line[n * s] = wall[1];
       for (int m = 1; m <= kGhost; ++m) {
         line[-m * s] = low == Rule::Odd ? 2 * wall[0] - line[m * s] : (low == Rule::Even ? line[m * s] : line[0]);
-        line[(n + m) * s] =
-            high == Rule::Odd ? 2 * wall[1] - line[(n - m) * s] : (high == Rule::Even ? line[(n - m) * s] : line[n * s]);
+        line[(n + m) * s] = high == Rule::Odd ? 2 * wall[1] - line[(n - m) * s]
+                                              : (high == Rule::Even ? line[(n - m) * s] : line[n * s]);
       }
     } else {
       for (int m = 1; m <= kGhost; ++m) {
@@ -102,12 +107,25 @@ void fill_velocity_ghosts(const Grid& grid, const Boundaries& bc, FaceField& u) 
       for (int s = 0; s < 2; ++s) {
         const BoundaryFace& f = bc.side[d][s];
         switch (f.kind) {
-          case BoundaryKind::NoSlip: rule[s] = Rule::Odd; wall[s] = 0; break;
-          case BoundaryKind::Inflow: rule[s] = Rule::Odd; wall[s] = f.velocity[c]; break;
-          case BoundaryKind::FreeSlip: rule[s] = c == d ? Rule::Odd : Rule::Even; wall[s] = 0; break;
+          case BoundaryKind::NoSlip:
+            rule[s] = Rule::Odd;
+            wall[s] = 0;
+            break;
+          case BoundaryKind::Inflow:
+            rule[s] = Rule::Odd;
+            wall[s] = f.velocity[c];
+            break;
+          case BoundaryKind::FreeSlip:
+            rule[s] = c == d ? Rule::Odd : Rule::Even;
+            wall[s] = 0;
+            break;
           // Zero-gradient: the normal component on the face itself is an unknown.
-          case BoundaryKind::Outflow: rule[s] = c == d ? Rule::Copy : Rule::Even; break;
-          case BoundaryKind::Periodic: rule[s] = Rule::Copy; break;
+          case BoundaryKind::Outflow:
+            rule[s] = c == d ? Rule::Copy : Rule::Even;
+            break;
+          case BoundaryKind::Periodic:
+            rule[s] = Rule::Copy;
+            break;
         }
       }
       fill_direction(grid, bc, d, c == d, rule[0], rule[1], wall, true, u.c[c]);

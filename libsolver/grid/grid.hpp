@@ -22,9 +22,9 @@ constexpr int kGhost = 3;
 constexpr std::size_t kThreadedMinEntries = std::size_t(1) << 16;
 
 struct Grid {
-  std::array<int, 3> n{{0, 0, 0}};           ///< cells per direction
-  std::array<double, 3> lower{{0, 0, 0}};    ///< domain lower corner [m]
-  double h = 0;                              ///< cell size [m] (uniform)
+  std::array<int, 3> n{{0, 0, 0}};         ///< cells per direction
+  std::array<double, 3> lower{{0, 0, 0}};  ///< domain lower corner [m]
+  double h = 0;                            ///< cell size [m] (uniform)
 
   /// Stored extent per direction, ghosts included.
   int extent(int d) const { return n[d] + 1 + 2 * kGhost; }

@@ -40,13 +40,15 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowState
   core::write_atomically(
       path,
       [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(&hd), sizeof hd);
-    auto put = [&](const Field& f) { out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(f.size() * sizeof(double))); };
-    for (int c = 0; c < 3; ++c) put(s.velocity.c[c]);
-    for (int c = 0; c < 3; ++c) put(s.previous_velocity.c[c]);
-    put(s.pressure);
-    put(s.level_set);
-    put(s.pressure_increment);
+        out.write(reinterpret_cast<const char*>(&hd), sizeof hd);
+        auto put = [&](const Field& f) {
+          out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(f.size() * sizeof(double)));
+        };
+        for (int c = 0; c < 3; ++c) put(s.velocity.c[c]);
+        for (int c = 0; c < 3; ++c) put(s.previous_velocity.c[c]);
+        put(s.pressure);
+        put(s.level_set);
+        put(s.pressure_increment);
       },
       core::Durability::Fsync);
 }
@@ -59,9 +61,10 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
   if (!in || std::memcmp(hd.magic, kMagic, 8) != 0) throw std::runtime_error(path + ": not a gisim checkpoint");
   for (int d = 0; d < 3; ++d)
     if (hd.n[d] != grid.n[d] || hd.lower[d] != grid.lower[d] || hd.h != grid.h)
-      throw std::runtime_error(path + ": checkpoint grid (" + std::to_string(hd.n[0]) + "x" + std::to_string(hd.n[1]) + "x" +
-                               std::to_string(hd.n[2]) + ") does not match the case grid");
-  if (hd.values_per_field != std::int64_t(grid.size())) throw std::runtime_error(path + ": checkpoint field size mismatch");
+      throw std::runtime_error(path + ": checkpoint grid (" + std::to_string(hd.n[0]) + "x" + std::to_string(hd.n[1]) +
+                               "x" + std::to_string(hd.n[2]) + ") does not match the case grid");
+  if (hd.values_per_field != std::int64_t(grid.size()))
+    throw std::runtime_error(path + ": checkpoint field size mismatch");
   s.time = hd.time;
   s.step = hd.step;
   s.has_previous_velocity = hd.has_previous_velocity != 0;

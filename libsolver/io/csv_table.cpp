@@ -24,7 +24,10 @@ void CsvTable::open(bool restart, long restart_step) {
     // Only newline-terminated lines are complete rows.
     for (std::size_t start = 0, end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
       const std::string line = text.substr(start, end - start);
-      if (keep.empty()) { keep.push_back(line); continue; }
+      if (keep.empty()) {
+        keep.push_back(line);
+        continue;
+      }
       std::size_t used = 0;
       long step = 0;
       try {

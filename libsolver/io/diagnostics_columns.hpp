@@ -20,9 +20,11 @@ inline constexpr Name kinetic_energy{"kinetic_energy_J", "J"};
 inline constexpr Name max_speed{"max_speed_m_s", "m/s"};
 inline constexpr Name max_divergence{"max_div_1_s", "1/s"};
 inline constexpr Name inside_volume{"inside_volume_m3", "m^3"};
-inline constexpr Name inside_centroid[3] = {{"inside_centroid_x_m", "m"}, {"inside_centroid_y_m", "m"}, {"inside_centroid_z_m", "m"}};
+inline constexpr Name inside_centroid[3] = {
+    {"inside_centroid_x_m", "m"}, {"inside_centroid_y_m", "m"}, {"inside_centroid_z_m", "m"}};
 inline constexpr Name outside_volume{"outside_volume_m3", "m^3"};
-inline constexpr Name outside_centroid[3] = {{"outside_centroid_x_m", "m"}, {"outside_centroid_y_m", "m"}, {"outside_centroid_z_m", "m"}};
+inline constexpr Name outside_centroid[3] = {
+    {"outside_centroid_x_m", "m"}, {"outside_centroid_y_m", "m"}, {"outside_centroid_z_m", "m"}};
 inline constexpr Name poisson_iterations{"poisson_iterations", ""};
 inline constexpr Name poisson_residual{"poisson_relative_residual", "1"};
 inline constexpr Name wall{"wall_s", "s"};

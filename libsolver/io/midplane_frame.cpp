@@ -15,7 +15,8 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
   const Grid& g = fluid.grid();
   if (axis < 0 || axis > 2) throw std::invalid_argument("write_midplane_frame: axis must be 0, 1 or 2");
   const double cells_in = (position - g.lower[axis]) / g.h;
-  if (!(cells_in >= 0 && cells_in <= g.n[axis])) throw std::invalid_argument("write_midplane_frame: position outside the grid");
+  if (!(cells_in >= 0 && cells_in <= g.n[axis]))
+    throw std::invalid_argument("write_midplane_frame: position outside the grid");
   // Linear in the normal direction between the two cell-centre layers around the plane.
   const int layer = std::clamp(int(std::floor(cells_in - 0.5)), 0, std::max(g.n[axis] - 2, 0));
   const double weight = std::clamp(cells_in - 0.5 - layer, 0.0, 1.0);
@@ -24,8 +25,9 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
   const FlowState& s = fluid.state();
   core::write_atomically(path, [&](std::ostream& out) {
     char line[256];
-    std::snprintf(line, sizeof line, "# t = %.9g s, step %ld, plane %c = %.9g m; columns %c_m %c_m u_%c_m_s u_%c_m_s speed_m_s\n",
-                  s.time, s.step, names[axis], position, names[a], names[b], names[a], names[b]);
+    std::snprintf(line, sizeof line,
+                  "# t = %.9g s, step %ld, plane %c = %.9g m; columns %c_m %c_m u_%c_m_s u_%c_m_s speed_m_s\n", s.time,
+                  s.step, names[axis], position, names[a], names[b], names[a], names[b]);
     out << line;
     std::array<int, 3> ijk{};
     for (int jb = 0; jb < g.n[b]; ++jb) {
@@ -41,7 +43,9 @@ void write_midplane_frame(const std::string& path, const FlowSolver& fluid, int 
           for (int c = 0; c < 3; ++c) {
             std::array<int, 3> up = cell;
             ++up[static_cast<std::size_t>(c)];
-            u[c] += w * 0.5 * (s.velocity.c[c][g.index(cell[0], cell[1], cell[2])] + s.velocity.c[c][g.index(up[0], up[1], up[2])]);
+            u[c] +=
+                w * 0.5 *
+                (s.velocity.c[c][g.index(cell[0], cell[1], cell[2])] + s.velocity.c[c][g.index(up[0], up[1], up[2])]);
           }
         }
         auto centre = g.position(ijk[0], ijk[1], ijk[2], -1);

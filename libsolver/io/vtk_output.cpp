@@ -64,7 +64,9 @@ void write_fields_vti(const std::string& path, const FlowSolver& solver) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i, ++cell) {
         const std::ptrdiff_t c = g.index(i, j, k);
-        auto d = [&](int comp, int dir) { return (uc[comp][c + g.stride(dir)] - uc[comp][c - g.stride(dir)]) * inv_2h; };
+        auto d = [&](int comp, int dir) {
+          return (uc[comp][c + g.stride(dir)] - uc[comp][c - g.stride(dir)]) * inv_2h;
+        };
         const double wx = d(2, 1) - d(1, 2), wy = d(0, 2) - d(2, 0), wz = d(1, 0) - d(0, 1);
         velocity->SetTuple3(cell, uc[0][c], uc[1][c], uc[2][c]);
         pressure->SetValue(cell, s.pressure[c]);
@@ -73,7 +75,8 @@ void write_fields_vti(const std::string& path, const FlowSolver& solver) {
         level_set->SetValue(cell, s.level_set[c]);
         vorticity->SetValue(cell, std::sqrt(wx * wx + wy * wy + wz * wz));
       }
-  for (vtkDoubleArray* a : {velocity.Get(), pressure.Get(), density.Get(), viscosity.Get(), level_set.Get(), vorticity.Get()})
+  for (vtkDoubleArray* a :
+       {velocity.Get(), pressure.Get(), density.Get(), viscosity.Get(), level_set.Get(), vorticity.Get()})
     image->GetCellData()->AddArray(a);
   auto time = cell_array("TimeValue", 1, 1);
   time->SetValue(0, s.time);
@@ -126,9 +129,15 @@ void write_slice_png(const std::string& path, const FlowSolver& solver, int axis
       const std::ptrdiff_t c = g.index(idx[0], idx[1], idx[2]);
       double v = 0;
       switch (field) {
-        case SliceField::Density: v = rho[c]; break;
-        case SliceField::Pressure: v = s.pressure[c]; break;
-        case SliceField::LevelSet: v = s.level_set[c]; break;
+        case SliceField::Density:
+          v = rho[c];
+          break;
+        case SliceField::Pressure:
+          v = s.pressure[c];
+          break;
+        case SliceField::LevelSet:
+          v = s.level_set[c];
+          break;
         case SliceField::Speed:
           for (int d = 0; d < 3; ++d) {
             const double u = 0.5 * (s.velocity.c[d][c] + s.velocity.c[d][c + g.stride(d)]);
@@ -152,7 +161,8 @@ void write_slice_png(const std::string& path, const FlowSolver& solver, int axis
   const double range = hi > lo ? hi - lo : 1.0;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      const double t = (values[std::size_t(x / zoom) + std::size_t(g.n[a]) * (y / zoom)] - lo) / range;  // 0 blue, 0.5 white, 1 red
+      const double t =
+          (values[std::size_t(x / zoom) + std::size_t(g.n[a]) * (y / zoom)] - lo) / range;  // 0 blue, 0.5 white, 1 red
       const double r = t < 0.5 ? 2 * t : 1.0, gr = t < 0.5 ? 2 * t : 2 * (1 - t), bl = t < 0.5 ? 1.0 : 2 * (1 - t);
       rgb->SetTuple3(vtkIdType(x) + vtkIdType(width) * y, 255 * r, 255 * gr, 255 * bl);
     }

@@ -38,5 +38,4 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 /// series k is written as part k, so ParaView opens them together as one multiblock dataset.
 void write_pvd_parts(const std::string& path, const std::vector<const std::vector<PvdEntry>*>& series);
 
-
 }  // namespace gisim::solver

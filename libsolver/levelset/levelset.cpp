@@ -15,12 +15,15 @@ namespace {
 
 // Fifth-order WENO derivative from the five one-sided differences v1..v5.
 inline double weno5(double v1, double v2, double v3, double v4, double v5) {
-  const double s1 = 13.0 / 12.0 * (v1 - 2 * v2 + v3) * (v1 - 2 * v2 + v3) + 0.25 * (v1 - 4 * v2 + 3 * v3) * (v1 - 4 * v2 + 3 * v3);
+  const double s1 =
+      13.0 / 12.0 * (v1 - 2 * v2 + v3) * (v1 - 2 * v2 + v3) + 0.25 * (v1 - 4 * v2 + 3 * v3) * (v1 - 4 * v2 + 3 * v3);
   const double s2 = 13.0 / 12.0 * (v2 - 2 * v3 + v4) * (v2 - 2 * v3 + v4) + 0.25 * (v2 - v4) * (v2 - v4);
-  const double s3 = 13.0 / 12.0 * (v3 - 2 * v4 + v5) * (v3 - 2 * v4 + v5) + 0.25 * (3 * v3 - 4 * v4 + v5) * (3 * v3 - 4 * v4 + v5);
+  const double s3 =
+      13.0 / 12.0 * (v3 - 2 * v4 + v5) * (v3 - 2 * v4 + v5) + 0.25 * (3 * v3 - 4 * v4 + v5) * (3 * v3 - 4 * v4 + v5);
   const double e = 1e-6 * std::max({v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5}) + 1e-99;
   const double a1 = 0.1 / ((s1 + e) * (s1 + e)), a2 = 0.6 / ((s2 + e) * (s2 + e)), a3 = 0.3 / ((s3 + e) * (s3 + e));
-  const double p1 = v1 / 3 - 7 * v2 / 6 + 11 * v3 / 6, p2 = -v2 / 6 + 5 * v3 / 6 + v4 / 3, p3 = v3 / 3 + 5 * v4 / 6 - v5 / 6;
+  const double p1 = v1 / 3 - 7 * v2 / 6 + 11 * v3 / 6, p2 = -v2 / 6 + 5 * v3 / 6 + v4 / 3,
+               p3 = v3 / 3 + 5 * v4 / 6 - v5 / 6;
   return (a1 * p1 + a2 * p2 + a3 * p3) / (a1 + a2 + a3);
 }
 

@@ -31,7 +31,7 @@ long reinitialise(const Grid& grid, const Boundaries& bc, Field& phi, Field& wor
                   double keep_band_cells = 3.0);
 
 struct PhaseMeasure {
-  double volume = 0;                               ///< [m^3]
+  double volume = 0;                                   ///< [m^3]
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< [m]
 };
 

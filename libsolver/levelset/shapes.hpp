@@ -13,11 +13,12 @@ struct Shape {
   Type type = Type::Sphere;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< half-space point / sphere centre / box lower / capsule end a
   Eigen::Vector3d point2 = Eigen::Vector3d::Zero();  ///< box upper / capsule end b
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< half-space outward unit normal (points into the outside fluid)
-  double radius = 0;                                 ///< sphere / capsule radius [m]
-  double amplitude = 0;                              ///< half-space perturbation amplitude [m]
-  Eigen::Vector3d wavenumber = Eigen::Vector3d::Zero(); ///< perturbation wave vector [1/m]
-  std::vector<Shape> children;                       ///< union: any number; difference: first minus the rest
+  Eigen::Vector3d normal =
+      Eigen::Vector3d::UnitZ();  ///< half-space outward unit normal (points into the outside fluid)
+  double radius = 0;             ///< sphere / capsule radius [m]
+  double amplitude = 0;          ///< half-space perturbation amplitude [m]
+  Eigen::Vector3d wavenumber = Eigen::Vector3d::Zero();  ///< perturbation wave vector [1/m]
+  std::vector<Shape> children;                           ///< union: any number; difference: first minus the rest
 };
 
 /// Signed distance [m] of point x [m] to the shape (exact for sphere, box, capsule

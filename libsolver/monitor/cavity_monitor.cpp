@@ -32,12 +32,14 @@ std::vector<int> smooth_components(const geom::Points3& x, const std::vector<std
   std::vector<int> parent(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) parent[f] = static_cast<int>(f);
   auto root = [&](int f) {
-    while (parent[static_cast<std::size_t>(f)] != f) f = parent[static_cast<std::size_t>(f)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(f)])];
+    while (parent[static_cast<std::size_t>(f)] != f)
+      f = parent[static_cast<std::size_t>(f)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(f)])];
     return f;
   };
   const double cos_limit = std::cos(M_PI / 3);
   for (const auto& [edge, list] : by_edge)
-    if (list.size() == 2 && unit_normal(x, faces[static_cast<std::size_t>(list[0])]).dot(unit_normal(x, faces[static_cast<std::size_t>(list[1])])) > cos_limit)
+    if (list.size() == 2 && unit_normal(x, faces[static_cast<std::size_t>(list[0])])
+                                    .dot(unit_normal(x, faces[static_cast<std::size_t>(list[1])])) > cos_limit)
       parent[static_cast<std::size_t>(root(list[0]))] = root(list[1]);
   std::vector<int> label(faces.size(), -1);
   std::map<int, int> id;
@@ -60,7 +62,9 @@ std::vector<std::vector<int>> rim_loops(const std::vector<std::array<int, 3>>& w
   std::map<int, int> next;
   for (const auto& [e, n] : directed)
     if (!directed.count({e.second, e.first})) {
-      if (next.count(e.first)) throw std::runtime_error(source + ": the inner wall's rim is not a simple loop at node " + std::to_string(e.first));
+      if (next.count(e.first))
+        throw std::runtime_error(source + ": the inner wall's rim is not a simple loop at node " +
+                                 std::to_string(e.first));
       next[e.first] = e.second;
     }
   while (!next.empty()) {
@@ -72,7 +76,8 @@ std::vector<std::vector<int>> rim_loops(const std::vector<std::array<int, 3>>& w
       next.erase(v);
       v = w;
     }
-    if (v != loop.front()) throw std::runtime_error(source + ": the inner wall's rim does not close at node " + std::to_string(v));
+    if (v != loop.front())
+      throw std::runtime_error(source + ": the inner wall's rim does not close at node " + std::to_string(v));
     rims.push_back(std::move(loop));
   }
   return rims;
@@ -105,7 +110,8 @@ CavityMonitor::CavityMonitor(const geom::TetMesh& mesh, const std::vector<std::s
     if (it == mesh.region_names.end()) {
       std::string known;
       for (const auto& r : mesh.region_names) known += (known.empty() ? "" : ", ") + r;
-      throw std::runtime_error(source + ": structure.cavity_layers: layer \"" + name + "\" is not in the mesh (layers: " + known + ")");
+      throw std::runtime_error(source + ": structure.cavity_layers: layer \"" + name +
+                               "\" is not in the mesh (layers: " + known + ")");
     }
     is_cavity_layer[static_cast<std::size_t>(it - mesh.region_names.begin())] = 1;
   }
@@ -123,8 +129,10 @@ CavityMonitor::CavityMonitor(const geom::TetMesh& mesh, const std::vector<std::s
   for (std::size_t f = 0; f < candidates.size(); ++f) {
     const auto c = static_cast<std::size_t>(label[f]);
     const Eigen::Vector3d n = unit_normal(mesh.nodes, candidates[f]);
-    if (first[c].isZero()) first[c] = n;
-    else if (n.dot(first[c]) < 1 - 5e-7) flat[c] = 0;
+    if (first[c].isZero())
+      first[c] = n;
+    else if (n.dot(first[c]) < 1 - 5e-7)
+      flat[c] = 0;
   }
   for (int c = 0; c < components; ++c) {
     if (flat[static_cast<std::size_t>(c)]) continue;
@@ -136,7 +144,8 @@ CavityMonitor::CavityMonitor(const geom::TetMesh& mesh, const std::vector<std::s
     wall_.insert(wall_.end(), part.begin(), part.end());
     rims_.insert(rims_.end(), part_rims.begin(), part_rims.end());
   }
-  if (wall_.empty()) throw std::runtime_error(source + ": structure.cavity_layers: no inner wall facing a cavity found on those layers");
+  if (wall_.empty())
+    throw std::runtime_error(source + ": structure.cavity_layers: no inner wall facing a cavity found on those layers");
 
   // Cap samples: sub-triangle centroids of a k x k split, k from the reference cap's longest edge.
   lattice_offset_.push_back(0);
@@ -183,7 +192,8 @@ double CavityMonitor::outflow_rate(const geom::Points3& x, const geom::Points3& 
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const Eigen::Vector3d a = node(x, loop[i]), b = node(x, loop[(i + 1) % loop.size()]);
       for (std::size_t s = lattice_offset_[r]; s < lattice_offset_[r + 1]; ++s, ++q)
-        sample_x_.row(static_cast<Eigen::Index>(q)) = (lattice_[s][0] * a + lattice_[s][1] * b + lattice_[s][2] * centres[r]).transpose();
+        sample_x_.row(static_cast<Eigen::Index>(q)) =
+            (lattice_[s][0] * a + lattice_[s][1] * b + lattice_[s][2] * centres[r]).transpose();
     }
   }
   interaction.interpolate(u, sample_x_, sample_u_);
@@ -198,7 +208,8 @@ double CavityMonitor::outflow_rate(const geom::Points3& x, const geom::Points3& 
       // Cap triangle (b, a, centre) points into the cavity; (a, b, centre) points out.
       const Eigen::Vector3d area_out = 0.5 * (b - a).cross(centres[r] - a);
       for (std::size_t s = lattice_offset_[r]; s < lattice_offset_[r + 1]; ++s, ++q) {
-        const Eigen::Vector3d w = lattice_[s][0] * node(v, ia) + lattice_[s][1] * node(v, ib) + lattice_[s][2] * centre_v[r];
+        const Eigen::Vector3d w =
+            lattice_[s][0] * node(v, ia) + lattice_[s][1] * node(v, ib) + lattice_[s][2] * centre_v[r];
         rate += per_sample * (sample_u_.row(static_cast<Eigen::Index>(q)).transpose() - w).dot(area_out);
       }
     }

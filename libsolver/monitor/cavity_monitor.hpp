@@ -38,15 +38,16 @@ class CavityMonitor {
   /// Outflow rate [m^3/s]: sum over caps of the integral of (u - w).n, the cap at positions x
   /// (N x 3 [m]) moving with the node velocities v (N x 3 [m/s]; the centre with the rim's
   /// mean), u the face velocity interpolated with `interaction`'s kernel, n out of the cavity.
-  double outflow_rate(const geom::Points3& x, const geom::Points3& v, const FaceField& u, const MacInteraction& interaction);
+  double outflow_rate(const geom::Points3& x, const geom::Points3& v, const FaceField& u,
+                      const MacInteraction& interaction);
 
  private:
   std::vector<std::array<int, 3>> wall_;
   std::vector<std::vector<int>> rims_;
-  std::vector<int> rim_subdivisions_;          ///< per rim: cap triangles split into k^2 samples
-  std::vector<std::array<double, 3>> lattice_; ///< per rim, concatenated: barycentric (rim a, rim b, centre)
-  std::vector<std::size_t> lattice_offset_;    ///< rims_.size() + 1 offsets into lattice_
-  geom::Points3 sample_x_, sample_u_;          ///< scratch, one row per cap sample
+  std::vector<int> rim_subdivisions_;           ///< per rim: cap triangles split into k^2 samples
+  std::vector<std::array<double, 3>> lattice_;  ///< per rim, concatenated: barycentric (rim a, rim b, centre)
+  std::vector<std::size_t> lattice_offset_;     ///< rims_.size() + 1 offsets into lattice_
+  geom::Points3 sample_x_, sample_u_;           ///< scratch, one row per cap sample
   std::vector<Eigen::Vector3d> rim_centres_, rim_centre_velocities_;  ///< scratch, one per rim
 };
 

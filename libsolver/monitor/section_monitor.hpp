@@ -1,8 +1,8 @@
 #pragma once
 // Lumen cross-sections of the deformed cavity at fixed planes (the stomach's section planes of
-// stomach-geom's planes.json, read by geom::read_planes_file): the lumen area in each plane and the fluid's axial velocity
-// through it (along the plane normal, which points from the fundus toward the pylorus, the
-// direction the peristaltic wave travels; negative is retrograde).
+// stomach-geom's planes.json, read by geom::read_planes_file): the lumen area in each plane and the fluid's axial
+// velocity through it (along the plane normal, which points from the fundus toward the pylorus, the direction the
+// peristaltic wave travels; negative is retrograde).
 #include <Eigen/Core>
 #include <array>
 #include <string>

@@ -99,7 +99,8 @@ void pin_first_cell(const Grid& g, const Boundaries& bc, std::vector<double>& ma
     const int d = n / 2;
     if (g.n[d] == 1) continue;
     if (n % 2 == 0 && !bc.periodic(d)) continue;
-    const std::size_t row = std::size_t(neighbour[n][0]) + std::size_t(nx) * (neighbour[n][1] + std::size_t(ny) * neighbour[n][2]);
+    const std::size_t row =
+        std::size_t(neighbour[n][0]) + std::size_t(nx) * (neighbour[n][1] + std::size_t(ny) * neighbour[n][2]);
     matrix[7 * row + back_entry[n]] = 0;
   }
   a0[0] = diag > 0 ? diag : 1;
@@ -207,7 +208,8 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
     for (int k = 0; k < nz; ++k) {
       double sum = 0;
       for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) sum += m.vector_values[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)];
+        for (int i = 0; i < nx; ++i)
+          sum += m.vector_values[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)];
       q_mean += sum;
     }
     q_mean /= double(g.cell_count());

@@ -19,9 +19,11 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
   if (!settings.cavity_layers.empty()) {
     cavity_ = std::make_unique<CavityMonitor>(mesh_.mesh, settings.cavity_layers, h, settings.mesh);
     if (!settings.sections.empty())
-      sections_ = std::make_unique<SectionMonitor>(geom::read_planes_file(settings.sections).planes, cavity_->wall(), mesh_.mesh.nodes, h);
+      sections_ = std::make_unique<SectionMonitor>(geom::read_planes_file(settings.sections).planes, cavity_->wall(),
+                                                   mesh_.mesh.nodes, h);
   } else if (!settings.sections.empty()) {
-    throw std::runtime_error(settings.mesh + ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
+    throw std::runtime_error(settings.mesh +
+                             ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
   }
   boundary_ = boundary_faces(mesh_.mesh.nodes, mesh_.mesh.tets);
   measure_health();
@@ -62,12 +64,15 @@ std::vector<CsvColumn> ImmersedStructure::diagnostics_columns() {
   namespace col = columns;
   const double density = fluid_.parameters().fluids[1].density;
   return {
-      csv_column(col::cavity_volume, [this](std::ostream& o) { o << (cavity_ ? cavity_->volume(coupling_->positions()) : NAN); }),
+      csv_column(col::cavity_volume,
+                 [this](std::ostream& o) { o << (cavity_ ? cavity_->volume(coupling_->positions()) : NAN); }),
       csv_column(col::outflow_rate, [this](std::ostream& o) { o << outflow_rate_; }),
       csv_column(col::outflow, [this](std::ostream& o) { o << outflow_volume_; }),
-      csv_column(col::structure_kinetic_energy, [this, density](std::ostream& o) { o << coupling_->structure_kinetic_energy(density); }),
+      csv_column(col::structure_kinetic_energy,
+                 [this, density](std::ostream& o) { o << coupling_->structure_kinetic_energy(density); }),
       csv_column(col::elastic_energy, [this](std::ostream& o) { o << coupling_->elastic_energy(); }),
-      csv_column(col::structure_max_speed, [this](std::ostream& o) { o << coupling_->velocities().rowwise().norm().maxCoeff(); }),
+      csv_column(col::structure_max_speed,
+                 [this](std::ostream& o) { o << coupling_->velocities().rowwise().norm().maxCoeff(); }),
       csv_column(col::min_J, [this](std::ostream& o) { o << health_.min_J; }),
       csv_column(col::inverted_elements, [this](std::ostream& o) { o << health_.inverted; }),
       csv_column(col::interaction_points, [this](std::ostream& o) { o << interaction_points_; }),
@@ -83,13 +88,19 @@ std::vector<BodyTable> ImmersedStructure::tables() {
   const std::vector<geom::SectionPlane>& planes = sections_->planes();
   for (std::size_t k = 0; k < planes.size(); ++k) {
     const int i = planes[k].index;
-    t.columns.push_back({columns::section_area(i), "m^2", [this, k](std::ostream& o) { o << section_values_[k].area; }});
-    t.columns.push_back({columns::section_axial_mean(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_mean; }});
-    t.columns.push_back({columns::section_axial_min(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_min; }});
-    t.columns.push_back({columns::section_axial_max(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_max; }});
+    t.columns.push_back(
+        {columns::section_area(i), "m^2", [this, k](std::ostream& o) { o << section_values_[k].area; }});
+    t.columns.push_back(
+        {columns::section_axial_mean(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_mean; }});
+    t.columns.push_back(
+        {columns::section_axial_min(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_min; }});
+    t.columns.push_back(
+        {columns::section_axial_max(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_max; }});
   }
   // The current state's fluid velocity: after a step its ghosts are filled.
-  t.prepare = [this] { sections_->measure(coupling_->positions(), fluid_.state().velocity, coupling_->interaction(), section_values_); };
+  t.prepare = [this] {
+    sections_->measure(coupling_->positions(), fluid_.state().velocity, coupling_->interaction(), section_values_);
+  };
   return {t};
 }
 

@@ -72,9 +72,9 @@ class ImmersedStructure final : public ImmersedBody {
   std::unique_ptr<CavityMonitor> cavity_;
   std::unique_ptr<SectionMonitor> sections_;
   std::vector<StructureFace> boundary_;
-  double outflow_rate_ = 0;     ///< [m^3/s], the last step's
-  double outflow_volume_ = 0;   ///< [m^3] since t = 0
-  ElementHealth health_;        ///< min det F and inverted elements at the current positions
+  double outflow_rate_ = 0;              ///< [m^3/s], the last step's
+  double outflow_volume_ = 0;            ///< [m^3] since t = 0
+  ElementHealth health_;                 ///< min det F and inverted elements at the current positions
   Eigen::Index interaction_points_ = 0;  ///< of the last step (0 before the first)
   Eigen::VectorXd lambda_, J_, stretch_;
   std::vector<SectionMeasure> section_values_;

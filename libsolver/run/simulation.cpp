@@ -42,9 +42,7 @@ std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std:
   return (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
 }
 
-OutputSchedule::OutputSchedule(double interval, double start_time) : interval_(interval) {
-  written(start_time);
-}
+OutputSchedule::OutputSchedule(double interval, double start_time) : interval_(interval) { written(start_time); }
 
 bool OutputSchedule::due(double time, bool last) const {
   return last || (interval_ > 0 && time >= double(next_) * interval_ * (1 - 1e-12));
@@ -97,7 +95,8 @@ void write_run_summary(const std::string& path, const RunSummary& s, const Grid&
                         {"pressure", s.times.pressure},
                         {"structure_forces", s.structure_times.structure_forces},
                         {"coupling", s.structure_times.coupling},
-                        {"fluid", s.structure_nodes ? s.structure_times.fluid : s.times.advection + s.times.level_set + s.times.pressure},
+                        {"fluid", s.structure_nodes ? s.structure_times.fluid
+                                                    : s.times.advection + s.times.level_set + s.times.pressure},
                         {"output", s.output_seconds}}}};
   core::write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
 }
@@ -118,7 +117,8 @@ Simulation::Simulation(const Case& c, const RunOptions& options)
       wall_start_(omp_get_wtime()),
       progress_("gisim", 0, options.quiet) {
   fs::create_directories(dir_);
-  progress_.message(!restart_ ? "level set from the initial shape, hydrostatic pressure" : "state from " + options.restart_file);
+  progress_.message(!restart_ ? "level set from the initial shape, hydrostatic pressure"
+                              : "state from " + options.restart_file);
   fluid_ = std::make_unique<FlowSolver>(c.flow);
   if (!restart_) {
     set_initial_state(c, *fluid_);
@@ -147,7 +147,8 @@ void Simulation::add_force_source(std::unique_ptr<ForceSource> source) {
 
 void Simulation::add_body(std::unique_ptr<ImmersedBody> body) {
   for (const auto& b : bodies_)
-    if (b->name() == body->name()) throw std::invalid_argument("Simulation: a second immersed body named " + body->name());
+    if (b->name() == body->name())
+      throw std::invalid_argument("Simulation: a second immersed body named " + body->name());
   summary_.structure_nodes += long(body->node_count());
   summary_.structure_elements += long(body->element_count());
   bodies_.push_back(std::move(body));
@@ -165,14 +166,19 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
       csv_column(col::kinetic_energy, [&d](std::ostream& o) { o << d.kinetic_energy; }),
       csv_column(col::max_speed, [&d](std::ostream& o) { o << d.max_speed; }),
       // Row 0 has no step: its divergence is the initial field's.
-      csv_column(col::max_divergence, [this, &s, &d](std::ostream& o) { o << (s.step == 0 ? d.max_divergence : row_.fluid.max_divergence); }),
+      csv_column(
+          col::max_divergence,
+          [this, &s, &d](std::ostream& o) { o << (s.step == 0 ? d.max_divergence : row_.fluid.max_divergence); }),
       csv_column(col::inside_volume, [&d](std::ostream& o) { o << d.phases[0].volume; }),
   };
-  for (int a = 0; a < 3; ++a) c.push_back(csv_column(col::inside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[0].centroid[a]; }));
+  for (int a = 0; a < 3; ++a)
+    c.push_back(csv_column(col::inside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[0].centroid[a]; }));
   c.push_back(csv_column(col::outside_volume, [&d](std::ostream& o) { o << d.phases[1].volume; }));
-  for (int a = 0; a < 3; ++a) c.push_back(csv_column(col::outside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[1].centroid[a]; }));
+  for (int a = 0; a < 3; ++a)
+    c.push_back(csv_column(col::outside_centroid[a], [&d, a](std::ostream& o) { o << d.phases[1].centroid[a]; }));
   c.push_back(csv_column(col::poisson_iterations, [this](std::ostream& o) { o << row_.fluid.poisson.iterations; }));
-  c.push_back(csv_column(col::poisson_residual, [this](std::ostream& o) { o << row_.fluid.poisson.relative_residual; }));
+  c.push_back(
+      csv_column(col::poisson_residual, [this](std::ostream& o) { o << row_.fluid.poisson.relative_residual; }));
   c.push_back(csv_column(col::wall, [this](std::ostream& o) { o << omp_get_wtime() - wall_start_; }));
   return c;
 }
@@ -194,7 +200,8 @@ void Simulation::start() {
   for (std::size_t i = 0; i < bodies_.size(); ++i)
     for (BodyTable& t : bodies_[i]->tables()) {
       const std::string file = i ? bodies_[i]->name() + "_" + t.file : t.file;
-      tables_.push_back(std::make_unique<CsvTable>((fs::path(dir_) / file).string(), std::move(t.columns), std::move(t.prepare)));
+      tables_.push_back(
+          std::make_unique<CsvTable>((fs::path(dir_) / file).string(), std::move(t.columns), std::move(t.prepare)));
     }
   if (case_.output.midplane) {
     const FlowState& s = fluid_->state();
@@ -224,7 +231,8 @@ void Simulation::start() {
   }
   summary_.setup_seconds = omp_get_wtime() - wall_start_;
   summary_.output_seconds = 0;  // output inside the time loop only; the first one is setup
-  checkpoints_ = std::make_unique<CheckpointPolicy>(case_.output.checkpoint_steps, case_.output.checkpoint_seconds, omp_get_wtime());
+  checkpoints_ = std::make_unique<CheckpointPolicy>(case_.output.checkpoint_steps, case_.output.checkpoint_seconds,
+                                                    omp_get_wtime());
   t_start_ = time;
   progress_.begin("run");
 }
@@ -281,7 +289,8 @@ StepResult Simulation::advance() {
   summary_.output_seconds += omp_get_wtime() - io0;
   if (r.fluid.poisson.iterations >= case_.flow.poisson_max_iterations) {
     char text[160];
-    std::snprintf(text, sizeof text, "warning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)",
+    std::snprintf(text, sizeof text,
+                  "warning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)",
                   s.step, case_.flow.poisson_max_iterations, r.fluid.poisson.relative_residual);
     progress_.message(text);
   }
@@ -375,17 +384,19 @@ RunSummary Simulation::run() {
       summary_.stopped_by_signal = int(*options_.stop_request);
       write_checkpoint();
       char text[256];
-      std::snprintf(text, sizeof text, "stopped by signal %d at step %ld, t = %.6g s; checkpoint %s", summary_.stopped_by_signal,
-                    fluid_->state().step, fluid_->state().time, checkpoint_path_.c_str());
+      std::snprintf(text, sizeof text, "stopped by signal %d at step %ld, t = %.6g s; checkpoint %s",
+                    summary_.stopped_by_signal, fluid_->state().step, fluid_->state().time, checkpoint_path_.c_str());
       progress_.message(text);
       break;
     }
     const StepResult r = advance();
     const FlowState& s = fluid_->state();
     char detail[192];
-    int n = std::snprintf(detail, sizeof detail, "step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)", s.step, s.time,
-                          r.dt, to_string(r.limit).c_str(), r.fluid.poisson.iterations, r.fluid.poisson.relative_residual);
-    if (!bodies_.empty() && n > 0 && n < int(sizeof detail)) std::snprintf(detail + n, sizeof detail - std::size_t(n), "  min J %.3f", r.min_J);
+    int n =
+        std::snprintf(detail, sizeof detail, "step %ld  t %.5g s  dt %.3g s (%s)  poisson %d it (%.1e)", s.step, s.time,
+                      r.dt, to_string(r.limit).c_str(), r.fluid.poisson.iterations, r.fluid.poisson.relative_residual);
+    if (!bodies_.empty() && n > 0 && n < int(sizeof detail))
+      std::snprintf(detail + n, sizeof detail - std::size_t(n), "  min J %.3f", r.min_J);
     progress_.update(s.time - t_start_, case_.end_time - t_start_, detail, finished());
   }
   return finish();
@@ -407,7 +418,8 @@ RunSummary Simulation::finish() {
   summary_.structure_times.fluid = fluid_seconds_;
   summary_.wall_seconds = omp_get_wtime() - wall_start_;
   summary_.peak_rss_bytes = core::peak_rss_bytes();
-  if (!summary_.stopped_by_signal) write_run_summary((fs::path(dir_) / "run_summary.json").string(), summary_, fluid_->grid());
+  if (!summary_.stopped_by_signal)
+    write_run_summary((fs::path(dir_) / "run_summary.json").string(), summary_, fluid_->grid());
   return summary_;
 }
 

@@ -23,27 +23,27 @@
 namespace gisim::solver {
 
 struct RunOptions {
-  std::string output_directory;        ///< created if missing
-  std::string restart_file;            ///< empty: start from the initial condition
-  bool quiet = false;                  ///< no progress on stderr
-  bool write_fields = true;            ///< .vti/.vtp/.pvd output (the benchmark turns it off)
+  std::string output_directory;                              ///< created if missing
+  std::string restart_file;                                  ///< empty: start from the initial condition
+  bool quiet = false;                                        ///< no progress on stderr
+  bool write_fields = true;                                  ///< .vti/.vtp/.pvd output (the benchmark turns it off)
   const volatile std::sig_atomic_t* stop_request = nullptr;  ///< non-zero: checkpoint and stop
 };
 
 struct RunSummary {
-  long steps = 0;                  ///< steps taken in this run
+  long steps = 0;  ///< steps taken in this run
   long final_step = 0;
-  double final_time = 0;           ///< [s]
+  double final_time = 0;  ///< [s]
   double wall_seconds = 0;
-  double setup_seconds = 0;        ///< before the first step: initial state or restart, first output
-  PhaseTimes times;                ///< advection, level set, pressure [s]
-  IBFETimes structure_times;       ///< body forces, coupling (summed over bodies), fluid step [s] (runs with bodies)
+  double setup_seconds = 0;   ///< before the first step: initial state or restart, first output
+  PhaseTimes times;           ///< advection, level set, pressure [s]
+  IBFETimes structure_times;  ///< body forces, coupling (summed over bodies), fluid step [s] (runs with bodies)
   long structure_nodes = 0, structure_elements = 0;  ///< summed over bodies
-  double peak_rss_bytes = 0;       ///< the process's peak resident memory
-  double output_seconds = 0;       ///< fields, surfaces, CSV, checkpoints [s]
-  long poisson_iterations = 0;     ///< summed over the steps of this run
-  int stopped_by_signal = 0;       ///< the signal number, or 0
-  std::string last_checkpoint;     ///< path of the newest checkpoint ("" if none)
+  double peak_rss_bytes = 0;                         ///< the process's peak resident memory
+  double output_seconds = 0;                         ///< fields, surfaces, CSV, checkpoints [s]
+  long poisson_iterations = 0;                       ///< summed over the steps of this run
+  int stopped_by_signal = 0;                         ///< the signal number, or 0
+  std::string last_checkpoint;                       ///< path of the newest checkpoint ("" if none)
 };
 
 /// Sets the initial state of `solver` from the case: level set sampled from the
@@ -59,8 +59,8 @@ struct StepResult {
   double dt = 0;
   DtLimit limit = DtLimit::Maximum;
   StepReport fluid;
-  double min_J = 1;                    ///< smallest det F over the bodies at the new state
-  Eigen::Index interaction_points = 0; ///< summed over the bodies
+  double min_J = 1;                     ///< smallest det F over the bodies at the new state
+  Eigen::Index interaction_points = 0;  ///< summed over the bodies
 };
 
 /// When field outputs are due: every `interval` simulated seconds (0: none between the first
@@ -145,12 +145,12 @@ class Simulation {
   std::vector<std::vector<PvdEntry>> body_entries_;
   std::unique_ptr<OutputSchedule> schedule_;
   std::unique_ptr<CheckpointPolicy> checkpoints_;
-  StepResult row_;        ///< the step the next diagnostics row describes
+  StepResult row_;            ///< the step the next diagnostics row describes
   bool initial_row_ = false;  ///< row 0: the initial state, no step
   Diagnostics row_diagnostics_;
   std::string frame_name_;  ///< the mid-plane frame the next frames row names
   FaceField previous_velocity_, average_velocity_;
-  geom::Points3 outline_positions_;          ///< several bodies' mid-plane outline
+  geom::Points3 outline_positions_;  ///< several bodies' mid-plane outline
   std::vector<StructureFace> outline_faces_;
   double fluid_seconds_ = 0, t_start_ = 0;
   RunSummary summary_;

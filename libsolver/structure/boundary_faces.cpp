@@ -29,8 +29,8 @@ std::vector<StructureFace> boundary_faces(const geom::Points3& nodes, const geom
     while (j < all.size() && all[j].key == all[i].key) ++j;
     if (j - i > 2)
       throw std::runtime_error("structure mesh: face (" + std::to_string(all[i].key[0]) + ", " +
-                               std::to_string(all[i].key[1]) + ", " + std::to_string(all[i].key[2]) + ") is shared by " +
-                               std::to_string(j - i) + " tets (at most 2 allowed)");
+                               std::to_string(all[i].key[1]) + ", " + std::to_string(all[i].key[2]) +
+                               ") is shared by " + std::to_string(j - i) + " tets (at most 2 allowed)");
     if (j - i == 1) {
       const Entry& f = all[i];
       std::array<int, 3> n = f.key;

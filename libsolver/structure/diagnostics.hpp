@@ -17,8 +17,8 @@ namespace gisim::solver {
 double enclosed_volume(const geom::Points3& x, const std::vector<std::array<int, 3>>& triangles);
 
 struct ElementHealth {
-  double min_J = 0;             ///< smallest det F over the elements
-  Eigen::Index inverted = 0;    ///< elements with det F <= 0
+  double min_J = 0;           ///< smallest det F over the elements
+  Eigen::Index inverted = 0;  ///< elements with det F <= 0
 };
 
 /// Smallest det F and number of inverted elements from per-element det F values (M entries).

@@ -52,11 +52,12 @@ ElasticModel::ElasticModel(const geom::Points3& reference, const geom::Tets& tet
 }
 
 void ElasticModel::set_fiber_rest_lengths(const Eigen::VectorXd& lambda) {
-  if (lambda.size() != element_count()) throw std::invalid_argument("set_fiber_rest_lengths: need one value per element");
+  if (lambda.size() != element_count())
+    throw std::invalid_argument("set_fiber_rest_lengths: need one value per element");
   for (Eigen::Index e = 0; e < lambda.size(); ++e)
     if (!(lambda(e) > 0 && lambda(e) <= 10))
-      throw std::invalid_argument("set_fiber_rest_lengths: element " + std::to_string(e) + " lambda = " +
-                                  std::to_string(lambda(e)) + " outside (0, 10]");
+      throw std::invalid_argument("set_fiber_rest_lengths: element " + std::to_string(e) +
+                                  " lambda = " + std::to_string(lambda(e)) + " outside (0, 10]");
   lambda_ = lambda;
 }
 
@@ -71,7 +72,8 @@ double ElasticModel::energy(const geom::Points3& x) const {
   double total = 0;
 #pragma omp parallel for reduction(+ : total) schedule(static) if (m >= kThreadedMinElements)
   for (Eigen::Index e = 0; e < m; ++e)
-    total += volume_(e) * strain_energy_density(deformation_gradient(x, e), fiber_.row(e).transpose(), lambda_(e), material_[e]);
+    total += volume_(e) *
+             strain_energy_density(deformation_gradient(x, e), fiber_.row(e).transpose(), lambda_(e), material_[e]);
   return total;
 }
 

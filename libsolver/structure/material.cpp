@@ -37,7 +37,8 @@ MaterialTable parse_material_table(core::JsonReader root) {
   core::JsonReader layers = root.object_or_empty("layers");
   for (auto it = layers.source().begin(); it != layers.source().end(); ++it) {
     if (it.key().empty())
-      throw core::InputError(core::field_message(layers.file(), layers.path() + ".\"\"", it.value(), "a layer name must not be empty"));
+      throw core::InputError(
+          core::field_message(layers.file(), layers.path() + ".\"\"", it.value(), "a layer name must not be empty"));
     table.layers.emplace_back(it.key(), parse_layer(layers.object(it.key()), table.fallback));
   }
   root.finish();
@@ -46,8 +47,10 @@ MaterialTable parse_material_table(core::JsonReader root) {
 
 nlohmann::json to_json(const MaterialTable& table) {
   auto layer = [](const LayerMaterial& m) {
-    return nlohmann::json{{"matrix_modulus", m.matrix_modulus}, {"fiber_modulus", m.fiber_modulus},
-                          {"bulk_modulus", m.bulk_modulus}, {"fiber_tension_only", m.fiber_tension_only}};
+    return nlohmann::json{{"matrix_modulus", m.matrix_modulus},
+                          {"fiber_modulus", m.fiber_modulus},
+                          {"bulk_modulus", m.bulk_modulus},
+                          {"fiber_tension_only", m.fiber_tension_only}};
   };
   nlohmann::json j{{"default", layer(table.fallback)}, {"layers", nlohmann::json::object()}};
   for (const auto& [name, m] : table.layers) j["layers"][name] = layer(m);
@@ -64,8 +67,8 @@ double strain_energy_density(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
   const double J = F.determinant();
   if (!(J > 0)) return std::numeric_limits<double>::infinity();
   const double lnJ = std::log(J);
-  double psi = 0.5 * m.matrix_modulus * (F.squaredNorm() - 3) - m.matrix_modulus * lnJ +
-               0.5 * m.bulk_modulus * lnJ * lnJ;
+  double psi =
+      0.5 * m.matrix_modulus * (F.squaredNorm() - 3) - m.matrix_modulus * lnJ + 0.5 * m.bulk_modulus * lnJ * lnJ;
   if (m.fiber_modulus > 0) {
     const double s = (F * a).norm();
     if (!(m.fiber_tension_only && s < lambda)) {
@@ -93,7 +96,7 @@ Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vec
 }
 
 Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
-                                                         double lambda, const ElementMaterial& m) {
+                                                          double lambda, const ElementMaterial& m) {
   const double J = F.determinant();
   const Eigen::Matrix3d G = F.inverse().transpose();
   const double C = m.matrix_modulus, kappa = m.bulk_modulus;
@@ -103,8 +106,8 @@ Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d&
     for (int J_ = 0; J_ < 3; ++J_)
       for (int k = 0; k < 3; ++k)
         for (int L = 0; L < 3; ++L)
-          A(3 * i + J_, 3 * k + L) = (i == k && J_ == L ? C : 0.0) + kappa * G(i, J_) * G(k, L) -
-                                     cross * G(i, L) * G(k, J_);
+          A(3 * i + J_, 3 * k + L) =
+              (i == k && J_ == L ? C : 0.0) + kappa * G(i, J_) * G(k, L) - cross * G(i, L) * G(k, J_);
   if (m.fiber_modulus > 0) {
     const Eigen::Vector3d Fa = F * a;
     const double s = Fa.norm();

@@ -40,10 +40,10 @@
 namespace gisim::solver {
 
 struct LayerMaterial {
-  double matrix_modulus = 400;       ///< C [Pa] (paper: 0.4 kPa for CM and LM)
-  double fiber_modulus = 4000;       ///< C' [Pa] (paper: 4.0 kPa); unused in cells without fibers
-  double bulk_modulus = 40000;       ///< kappa [Pa], volumetric term kappa/2 (ln J)^2
-  bool fiber_tension_only = false;   ///< true: fibers carry no compression (s < lambda)
+  double matrix_modulus = 400;      ///< C [Pa] (paper: 0.4 kPa for CM and LM)
+  double fiber_modulus = 4000;      ///< C' [Pa] (paper: 4.0 kPa); unused in cells without fibers
+  double bulk_modulus = 40000;      ///< kappa [Pa], volumetric term kappa/2 (ln J)^2
+  bool fiber_tension_only = false;  ///< true: fibers carry no compression (s < lambda)
 };
 
 /// Materials by layer name; layers not listed use `fallback`.
@@ -69,9 +69,9 @@ nlohmann::json to_json(const MaterialTable& table);
 
 /// Per-element material constants in the form the force loops use.
 struct ElementMaterial {
-  double matrix_modulus = 0;   ///< C [Pa]
-  double fiber_modulus = 0;    ///< C' [Pa]; 0 for cells without a fiber
-  double bulk_modulus = 0;     ///< kappa [Pa]
+  double matrix_modulus = 0;  ///< C [Pa]
+  double fiber_modulus = 0;   ///< C' [Pa]; 0 for cells without a fiber
+  double bulk_modulus = 0;    ///< kappa [Pa]
   bool fiber_tension_only = false;
 };
 
@@ -87,6 +87,6 @@ Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vec
 /// Material tangent A = dP/dF [Pa] as a 9 x 9 matrix, A(3 i + J, 3 k + L) = dP_iJ / dF_kL
 /// (row-major flattening of P and F). Requires det F > 0.
 Eigen::Matrix<double, 9, 9> first_piola_kirchhoff_tangent(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
-                                                         double lambda, const ElementMaterial& m);
+                                                          double lambda, const ElementMaterial& m);
 
 }  // namespace gisim::solver

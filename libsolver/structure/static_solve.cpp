@@ -131,7 +131,8 @@ StaticReport solve_static(ElasticModel& model, const std::vector<char>& fixed, c
 
   for (int step = 1; step <= options.load_steps; ++step) {
     const double fraction = static_cast<double>(step) / options.load_steps;
-    model.set_fiber_rest_lengths((Eigen::VectorXd::Ones(lambda_target.size()) + fraction * (lambda_target.array() - 1).matrix()));
+    model.set_fiber_rest_lengths(
+        (Eigen::VectorXd::Ones(lambda_target.size()) + fraction * (lambda_target.array() - 1).matrix()));
     step_load.pressure = load ? fraction * load->pressure : 0.0;
     Eigen::Index inverted = 0;
     double norm = residual(model, step_load, fixed, x, r, inverted);

@@ -20,8 +20,8 @@
 namespace gisim::solver {
 
 struct PressureLoad {
-  double pressure = 0;                          ///< p [Pa]; positive pushes into the solid
-  std::vector<std::array<int, 3>> triangles;    ///< node triples, oriented out of the solid
+  double pressure = 0;                        ///< p [Pa]; positive pushes into the solid
+  std::vector<std::array<int, 3>> triangles;  ///< node triples, oriented out of the solid
 };
 
 /// Triangles of `tris` oriented so their right-hand normal points out of the solid: each must
@@ -44,17 +44,17 @@ void append_pressure_stiffness(const geom::Points3& x, const PressureLoad& load,
                                std::vector<Eigen::Triplet<double>>& triplets);
 
 struct StaticOptions {
-  int load_steps = 1;            ///< equal increments of p and of (1 - lambda)
-  int max_newton_iterations = 30; ///< per load step
-  double residual_tolerance = 1e-9; ///< |R| <= tol * |f_elastic at the first iterate of the step| (or of the load)
-  int max_line_search = 30;      ///< step halvings
+  int load_steps = 1;                ///< equal increments of p and of (1 - lambda)
+  int max_newton_iterations = 30;    ///< per load step
+  double residual_tolerance = 1e-9;  ///< |R| <= tol * |f_elastic at the first iterate of the step| (or of the load)
+  int max_line_search = 30;          ///< step halvings
 };
 
 struct StaticReport {
   bool converged = false;
-  int newton_iterations = 0;     ///< total over load steps
-  double residual = 0;           ///< final |R| over free components [N]
-  double energy = 0;             ///< final elastic energy [J]
+  int newton_iterations = 0;  ///< total over load steps
+  double residual = 0;        ///< final |R| over free components [N]
+  double energy = 0;          ///< final elastic energy [J]
 };
 
 /// Solves for x (N x 3 [m]: on entry the initial guess and the Dirichlet values). fixed: 3 N

@@ -24,15 +24,16 @@ void write_structure_checkpoint(const std::string& path, const geom::Points3& x,
   core::write_atomically(
       path,
       [&](std::ostream& out) {
-    const std::int64_t n = x.rows();
-    out.write(kMagic, sizeof kMagic);
-    out.write(reinterpret_cast<const char*>(&kVersion), sizeof kVersion);
-    out.write(reinterpret_cast<const char*>(&n), sizeof n);
-    out.write(reinterpret_cast<const char*>(x.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
-    out.write(reinterpret_cast<const char*>(u.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
-    const std::int64_t extra = static_cast<std::int64_t>(accumulators.size());
-    out.write(reinterpret_cast<const char*>(&extra), sizeof extra);
-    out.write(reinterpret_cast<const char*>(accumulators.data()), static_cast<std::streamsize>(sizeof(double) * accumulators.size()));
+        const std::int64_t n = x.rows();
+        out.write(kMagic, sizeof kMagic);
+        out.write(reinterpret_cast<const char*>(&kVersion), sizeof kVersion);
+        out.write(reinterpret_cast<const char*>(&n), sizeof n);
+        out.write(reinterpret_cast<const char*>(x.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
+        out.write(reinterpret_cast<const char*>(u.data()), static_cast<std::streamsize>(sizeof(double) * 3 * n));
+        const std::int64_t extra = static_cast<std::int64_t>(accumulators.size());
+        out.write(reinterpret_cast<const char*>(&extra), sizeof extra);
+        out.write(reinterpret_cast<const char*>(accumulators.data()),
+                  static_cast<std::streamsize>(sizeof(double) * accumulators.size()));
       },
       core::Durability::Fsync);
 }
@@ -46,7 +47,8 @@ void read_structure_checkpoint(const std::string& path, Eigen::Index node_count,
   in.read(magic, sizeof magic);
   in.read(reinterpret_cast<char*>(&version), sizeof version);
   in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0) throw std::runtime_error(path + ": not a gisim structure checkpoint");
+  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+    throw std::runtime_error(path + ": not a gisim structure checkpoint");
   if (version != kVersion)
     throw std::runtime_error(path + ": structure checkpoint version " + std::to_string(version) + ", expected " +
                              std::to_string(kVersion));
@@ -66,8 +68,10 @@ void read_structure_checkpoint(const std::string& path, Eigen::Index node_count,
   for (double v : values)
     if (!std::isfinite(v)) throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
   if (accumulators) *accumulators = std::move(values);
-  if (in.peek() != std::char_traits<char>::eof()) throw std::runtime_error(path + ": structure checkpoint has trailing bytes");
-  if (!x.allFinite() || !u.allFinite()) throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
+  if (in.peek() != std::char_traits<char>::eof())
+    throw std::runtime_error(path + ": structure checkpoint has trailing bytes");
+  if (!x.allFinite() || !u.allFinite())
+    throw std::runtime_error(path + ": structure checkpoint holds non-finite values");
 }
 
 }  // namespace gisim::solver

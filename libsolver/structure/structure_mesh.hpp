@@ -14,10 +14,10 @@ namespace gisim::solver {
 constexpr Eigen::Index kThreadedMinElements = 2048;
 
 struct StructureMesh {
-  geom::TetMesh mesh;               ///< nodes N x 3 [m], tets M x 4, tet_region, region_names
-  geom::Points3 fiber;              ///< M x 3 unit fiber direction; zero rows for matrix-only cells
-  Eigen::VectorXi fiber_kind;       ///< M: 0 none, 1 circular, 2 longitudinal
-  Eigen::VectorXi activation_plane; ///< M: 1..fiber::kMaxActivationPlane, 0 none
+  geom::TetMesh mesh;                ///< nodes N x 3 [m], tets M x 4, tet_region, region_names
+  geom::Points3 fiber;               ///< M x 3 unit fiber direction; zero rows for matrix-only cells
+  Eigen::VectorXi fiber_kind;        ///< M: 0 none, 1 circular, 2 longitudinal
+  Eigen::VectorXi activation_plane;  ///< M: 1..fiber::kMaxActivationPlane, 0 none
 };
 
 /// Reads the fiber mesh file of fiber-assign with its one reader, fiber::read_fiber_mesh,

@@ -51,7 +51,8 @@ void write_structure_vtu(const std::string& path, const StructureFrame& f) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(n);
-  for (Eigen::Index i = 0; i < n; ++i) points->SetPoint(i, (*f.positions)(i, 0), (*f.positions)(i, 1), (*f.positions)(i, 2));
+  for (Eigen::Index i = 0; i < n; ++i)
+    points->SetPoint(i, (*f.positions)(i, 0), (*f.positions)(i, 1), (*f.positions)(i, 2));
   grid->SetPoints(points);
   grid->Allocate(cells);
   for (Eigen::Index e = 0; e < cells; ++e) {

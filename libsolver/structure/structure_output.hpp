@@ -10,14 +10,14 @@
 namespace gisim::solver {
 
 struct StructureFrame {
-  double time = 0;                          ///< [s], written as the TimeValue field
-  const geom::TetMesh* reference = nullptr; ///< reference nodes [m], tets, tet_region
-  const geom::Points3* positions = nullptr; ///< N x 3 current positions [m]
-  const geom::Points3* velocities = nullptr;///< N x 3 [m/s]
-  const Eigen::VectorXd* lambda = nullptr;  ///< M fiber rest lengths
-  const Eigen::VectorXd* J = nullptr;       ///< M det F
-  const Eigen::VectorXd* fiber_stretch = nullptr;  ///< M |F a| (0 without fiber)
-  const Eigen::VectorXi* activation_plane = nullptr; ///< M
+  double time = 0;                                    ///< [s], written as the TimeValue field
+  const geom::TetMesh* reference = nullptr;           ///< reference nodes [m], tets, tet_region
+  const geom::Points3* positions = nullptr;           ///< N x 3 current positions [m]
+  const geom::Points3* velocities = nullptr;          ///< N x 3 [m/s]
+  const Eigen::VectorXd* lambda = nullptr;            ///< M fiber rest lengths
+  const Eigen::VectorXd* J = nullptr;                 ///< M det F
+  const Eigen::VectorXd* fiber_stretch = nullptr;     ///< M |F a| (0 without fiber)
+  const Eigen::VectorXi* activation_plane = nullptr;  ///< M
 };
 
 /// Writes `path` (.vtu, binary appended): points at the current positions, point arrays

@@ -45,9 +45,12 @@ void name_groups(const WallShape& w, bool with_lm, RadiusOf radius_of) {
       continue;
     }
     const double r = radius_of(dim, tag);
-    if (std::abs(r - w.inner_radius) < tol) cavity.push_back(tag);
-    else if (std::abs(r - w.interface_radius) < tol) interface.push_back(tag);
-    else outer.push_back(tag);
+    if (std::abs(r - w.inner_radius) < tol)
+      cavity.push_back(tag);
+    else if (std::abs(r - w.interface_radius) < tol)
+      interface.push_back(tag);
+    else
+      outer.push_back(tag);
   }
   auto group = [](int dim, const std::vector<int>& tags, const std::string& name) {
     const int g = gmsh::model::addPhysicalGroup(dim, tags);
@@ -133,13 +136,22 @@ MeshFiles tube_files(const std::string& dir, const TubeShape& t, bool with_lm) {
   nlohmann::json planes = nlohmann::json::array();
   for (int k = 1; k <= 14; ++k) {
     const double z = tube_plane_z(t, k);
-    planes.push_back({{"index", k}, {"name", "plane_" + std::string(k < 10 ? "0" : "") + std::to_string(k)},
-                      {"origin", vec(0, 0, z)}, {"normal", vec(0, 0, 1)}, {"major_axis", vec(1, 0, 0)},
-                      {"minor_axis", vec(0, 1, 0)}, {"semi_major", t.inner_radius},
-                      {"semi_minor", t.inner_radius}, {"arc_length", z}});
+    planes.push_back({{"index", k},
+                      {"name", "plane_" + std::string(k < 10 ? "0" : "") + std::to_string(k)},
+                      {"origin", vec(0, 0, z)},
+                      {"normal", vec(0, 0, 1)},
+                      {"major_axis", vec(1, 0, 0)},
+                      {"minor_axis", vec(0, 1, 0)},
+                      {"semi_major", t.inner_radius},
+                      {"semi_minor", t.inner_radius},
+                      {"arc_length", z}});
   }
-  nlohmann::json j = {{"format", "gisim-planes"}, {"version", 1}, {"units", "m"}, {"model", "stomach"},
-                      {"centerline", {{"length", t.length}, {"samples", samples}}}, {"planes", planes}};
+  nlohmann::json j = {{"format", "gisim-planes"},
+                      {"version", 1},
+                      {"units", "m"},
+                      {"model", "stomach"},
+                      {"centerline", {{"length", t.length}, {"samples", samples}}},
+                      {"planes", planes}};
   write_atomically(f.planes, j.dump(1));
   write_guide_curves(f.guide_curves, 8, 0.0, 45.0);
   return f;
@@ -173,15 +185,22 @@ MeshFiles torus_files(const std::string& dir, const TorusShape& t) {
   nlohmann::json planes = nlohmann::json::array();
   for (int k = 1; k <= 14; ++k) {
     const double phi = t.sweep * k / 15.0;
-    planes.push_back({{"index", k}, {"name", "plane_" + std::string(k < 10 ? "0" : "") + std::to_string(k)},
+    planes.push_back({{"index", k},
+                      {"name", "plane_" + std::string(k < 10 ? "0" : "") + std::to_string(k)},
                       {"origin", vec(t.major_radius * std::cos(phi), t.major_radius * std::sin(phi), 0)},
                       {"normal", vec(-std::sin(phi), std::cos(phi), 0)},
-                      {"major_axis", vec(std::cos(phi), std::sin(phi), 0)}, {"minor_axis", vec(0, 0, -1)},
-                      {"semi_major", t.inner_radius}, {"semi_minor", t.inner_radius},
+                      {"major_axis", vec(std::cos(phi), std::sin(phi), 0)},
+                      {"minor_axis", vec(0, 0, -1)},
+                      {"semi_major", t.inner_radius},
+                      {"semi_minor", t.inner_radius},
                       {"arc_length", t.major_radius * phi}});
   }
-  nlohmann::json j = {{"format", "gisim-planes"}, {"version", 1}, {"units", "m"}, {"model", "stomach"},
-                      {"centerline", {{"length", length}, {"samples", samples}}}, {"planes", planes}};
+  nlohmann::json j = {{"format", "gisim-planes"},
+                      {"version", 1},
+                      {"units", "m"},
+                      {"model", "stomach"},
+                      {"centerline", {{"length", length}, {"samples", samples}}},
+                      {"planes", planes}};
   write_atomically(f.planes, j.dump(1));
   write_guide_curves(f.guide_curves, 8, 0.0, 45.0);
   return f;

@@ -9,18 +9,18 @@
 namespace gisim::fiber::test {
 
 struct WallShape {
-  double inner_radius = 0.020;      // cavity [m]
-  double interface_radius = 0.0235; // CM / LM [m]
-  double outer_radius = 0.027;      // [m]
-  double mesh_size = 0.0025;        // [m]
+  double inner_radius = 0.020;       // cavity [m]
+  double interface_radius = 0.0235;  // CM / LM [m]
+  double outer_radius = 0.027;       // [m]
+  double mesh_size = 0.0025;         // [m]
 };
 
 struct TubeShape : WallShape {
-  double length = 0.10;             // along +z from z = 0 [m]
+  double length = 0.10;  // along +z from z = 0 [m]
 };
 
 struct TorusShape : WallShape {
-  double major_radius = 0.10;       // centerline circle about the z axis, in the x-y plane [m]
+  double major_radius = 0.10;         // centerline circle about the z axis, in the x-y plane [m]
   double sweep = 1.5707963267948966;  // from the +x axis toward +y [rad]
 };
 

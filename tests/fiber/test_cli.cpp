@@ -153,8 +153,9 @@ TEST(Cli, PlanesFileOfAnotherMeshIsRejected) {
 TEST(Cli, PlaneOffTheCenterlineIsRejectedNamingTheField) {
   const MeshFiles f = tube_files(work_dir(), TubeShape{});
   MeshFiles bad = f;
-  bad.planes = edited_copy(f.planes, "planes_off_centerline",
-                           [](nlohmann::json& j) { j["planes"][4]["origin"] = {0.01, 0.0, 0.03}; });
+  bad.planes = edited_copy(f.planes, "planes_off_centerline", [](nlohmann::json& j) {
+    j["planes"][4]["origin"] = {0.01, 0.0, 0.03};
+  });
   const std::string out = fresh_out("planes_off_centerline");
   const CliResult r = fiber_assign(standard_args(bad, out), "planes_off_centerline");
   expect_one_line_error(r, "field 'planes[4].origin' = [0.01,0.0,0.03]");
@@ -197,9 +198,8 @@ TEST(Cli, GuideCurvePointFarFromTheSurfaceIsRejected) {
 TEST(Cli, GuideCurveThroughAPlaneThatDoesNotExistIsRejected) {
   const MeshFiles f = tube_files(work_dir(), TubeShape{});
   MeshFiles bad = f;
-  bad.guide_curves = edited_copy(f.guide_curves, "curve_plane_20", [](nlohmann::json& j) {
-    j["curves"][0]["control_points"][2]["plane"] = 20;
-  });
+  bad.guide_curves = edited_copy(f.guide_curves, "curve_plane_20",
+                                 [](nlohmann::json& j) { j["curves"][0]["control_points"][2]["plane"] = 20; });
   const std::string out = fresh_out("curve_plane_20");
   const CliResult r = fiber_assign(standard_args(bad, out), "curve_plane_20");
   expect_one_line_error(r, "field 'curves[0].control_points[2].plane' = 20: allowed 1..14");
@@ -240,7 +240,9 @@ TEST(Cli, UnknownParameterIsRejected) {
   const CliResult r = fiber_assign("--mesh " + f.mesh + " --planes " + f.planes + " --params " + params +
                                        " --guide-curves " + f.guide_curves + " --out " + out,
                                    "params_typo");
-  expect_one_line_error(r, "field 'activation.band_halfwidth' = 0.002: unknown key; allowed here: band_half_width, layers, section_margin");
+  expect_one_line_error(
+      r,
+      "field 'activation.band_halfwidth' = 0.002: unknown key; allowed here: band_half_width, layers, section_margin");
   EXPECT_TRUE(nothing_written(out));
 }
 

@@ -38,9 +38,9 @@ std::string run_chain(const std::string& model) {
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error("stomach-geom failed: " + cmd);
   }
   fs::remove_all(out);
-  const std::string cmd = tools + "/fiber-assign --quiet --mesh " + mesh + " --planes " + geo + "/planes.json --params " +
-                          default_params() + " --guide-curves " + std::string(GISIM_DATA_DIR) +
-                          "/lm_guide_curves.json --out " + out + " --name fibers";
+  const std::string cmd = tools + "/fiber-assign --quiet --mesh " + mesh + " --planes " + geo +
+                          "/planes.json --params " + default_params() + " --guide-curves " +
+                          std::string(GISIM_DATA_DIR) + "/lm_guide_curves.json --out " + out + " --name fibers";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("fiber-assign failed: " + cmd);
   return out;
 }
@@ -153,8 +153,7 @@ TEST(CombinedModel, EsophagusFibersAreCircularAndAxialAboutTheEsophagusAxisWithi
   }
   for (const std::string layer : {"esophagus_CM", "LES", "esophagus_LM", "esophagus_mucosa"})
     EXPECT_GT(count[layer], 100) << layer;
-  for (const std::string layer : {"esophagus_CM", "LES", "esophagus_LM"})
-  {
+  for (const std::string layer : {"esophagus_CM", "LES", "esophagus_LM"}) {
     RecordProperty(layer + "_worst_deg", std::to_string(worst[layer]));
     EXPECT_LT(worst[layer], 1.0) << layer << ": largest angle to the analytic fiber [deg]";
   }

@@ -96,8 +96,7 @@ TEST(Tube, LongitudinalFibersPointFromFundusToPylorus) {
 
 TEST(Tube, EveryMuscleElementHasAUnitFiberAndTheQualityReportSaysSo) {
   const FiberRun& r = tube_run();
-  for (long e = 0; e < r.mesh.tets.rows(); ++e)
-    ASSERT_NEAR(r.field.fiber.row(e).norm(), 1.0, 1e-12) << "element " << e;
+  for (long e = 0; e < r.mesh.tets.rows(); ++e) ASSERT_NEAR(r.field.fiber.row(e).norm(), 1.0, 1e-12) << "element " << e;
   for (const LayerQuality& q : r.field.quality) {
     EXPECT_EQ(q.with_fiber, q.elements) << q.name;
     EXPECT_LT(q.unit_error_max, 1e-12) << q.name;
@@ -164,9 +163,8 @@ TEST(Torus, CircularFibersAreTangentToTheSectionCirclesWithinTwoDegrees) {
 }
 
 TEST(Torus, LongitudinalFibersFollowTheCenterlineWithinTwoDegrees) {
-  const double worst = max_angle_in_layer(torus_run(), "LM", [](const Eigen::Vector3d& c) {
-    return Eigen::Vector3d(-c.y(), c.x(), 0);
-  });
+  const double worst =
+      max_angle_in_layer(torus_run(), "LM", [](const Eigen::Vector3d& c) { return Eigen::Vector3d(-c.y(), c.x(), 0); });
   RecordProperty("worst_deg", std::to_string(worst));
   EXPECT_LT(worst, 2.0) << "largest LM angle to the centerline direction [deg]";
 }
@@ -213,12 +211,15 @@ TEST(GuideCurve, SplineThroughHelixPointsHasEqualSpacingAndTheHelixTangent) {
   for (long i = 0; i < p; ++i) {
     const Eigen::Vector3d x = g.samples.row(i).transpose();
     worst_radius = std::max(worst_radius, std::abs(std::hypot(x.x(), x.y()) - r));
-    if (i > 0) worst_spacing = std::max(worst_spacing, std::abs((x - g.samples.row(i - 1).transpose()).norm() /
-                                                                 (g.length / static_cast<double>(p - 1)) - 1.0));
+    if (i > 0)
+      worst_spacing = std::max(
+          worst_spacing,
+          std::abs((x - g.samples.row(i - 1).transpose()).norm() / (g.length / static_cast<double>(p - 1)) - 1.0));
     const double phi = std::atan2(x.y(), x.x());
     const Eigen::Vector3d helix(-r * std::sin(phi) * dphi_dz, r * std::cos(phi) * dphi_dz, 1.0);
     ASSERT_GT(g.tangents(i, 2), 0.0) << "sample " << i << " runs against the centerline";
-    if (i > p / 10 && i < p - p / 10) worst_tangent = std::max(worst_tangent, fiber_angle(g.tangents.row(i).transpose(), helix));
+    if (i > p / 10 && i < p - p / 10)
+      worst_tangent = std::max(worst_tangent, fiber_angle(g.tangents.row(i).transpose(), helix));
   }
   RecordProperty("worst_tangent_deg", std::to_string(worst_tangent));
   RecordProperty("worst_spacing", std::to_string(worst_spacing));

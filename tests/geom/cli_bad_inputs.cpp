@@ -66,8 +66,11 @@ TEST(StomachGeomBadInputs, OneLineFieldErrorsExitCode1AndNoOutput) {
        "unknown key; allowed here: centerline_xz, cm_thickness"},
       {"unknown key in a section", edited([](json& j) { j["stomach"]["sections"][2]["colour"] = "red"; }),
        "stomach.sections[2].colour", "unknown key"},
-      {"wrong type", edited([](json& j) { j["mesh"]["size"] = "fine"; }), "mesh.size", "must be a number in [0.0002, 0.05] m"},
-      {"wrong type of a point", edited([](json& j) { j["stomach"]["centerline_xz"][1] = {0.01, "z"}; }),
+      {"wrong type", edited([](json& j) { j["mesh"]["size"] = "fine"; }), "mesh.size",
+       "must be a number in [0.0002, 0.05] m"},
+      {"wrong type of a point", edited([](json& j) {
+         j["stomach"]["centerline_xz"][1] = {0.01, "z"};
+       }),
        "stomach.centerline_xz[1]", "must be an array of 2 numbers in [-10, 10] m"},
       {"out of range", edited([](json& j) { j["esophagus"]["lumen_radius"] = 1.0; }), "esophagus.lumen_radius",
        "allowed [0.0005, 0.05] m"},
@@ -76,7 +79,8 @@ TEST(StomachGeomBadInputs, OneLineFieldErrorsExitCode1AndNoOutput) {
       {"missing required", edited([](json& j) { j["stomach"].erase("cm_thickness"); }), "stomach.cm_thickness",
        "required: a number in [0.0001, 0.02] m"},
       {"missing block", edited([](json& j) { j.erase("mesh"); }), "mesh", "required: an object"},
-      {"choice", edited([](json& j) { j["mesh"]["algorithm"] = "netgen"; }), "mesh.algorithm", "must be one of: delaunay, hxt"},
+      {"choice", edited([](json& j) { j["mesh"]["algorithm"] = "netgen"; }), "mesh.algorithm",
+       "must be one of: delaunay, hxt"},
       {"duplicate key", gisim::test::with_leading_member(defaults().dump(), R"("units": "m")"), "units",
        "repeats a key of this object"},
       {"1e400", huge, "mesh.esophagus_size", "within the range of a double"},

@@ -125,9 +125,11 @@ TEST_F(StomachGeomTool, ExportedSurfacesAreClosedAndReadBack) {
   EXPECT_TRUE(check.closed);
   EXPECT_TRUE(check.outward);
   EXPECT_EQ(check.self_intersecting_pairs, 0);
-  EXPECT_NEAR(check.enclosed_volume / report["table1"]["measured_on_mesh"]["cavity_volume_m3"].get<double>(), 1.0, 1e-5);
+  EXPECT_NEAR(check.enclosed_volume / report["table1"]["measured_on_mesh"]["cavity_volume_m3"].get<double>(), 1.0,
+              1e-5);
   for (const char* layer : {"CM", "LM"}) {
-    const SurfaceReport r = check_surface(read_surface((root() / "stomach" / ("stomach_" + std::string(layer) + ".stl")).string()));
+    const SurfaceReport r =
+        check_surface(read_surface((root() / "stomach" / ("stomach_" + std::string(layer) + ".stl")).string()));
     EXPECT_TRUE(r.closed && r.outward && r.bounds_volume) << layer;
   }
 }
@@ -148,7 +150,8 @@ TEST_F(StomachGeomTool, PlanesFileHas14OrthonormalPlanesOnTheCenterline) {
     for (const auto& q : samples)
       if (std::abs(q["s"].get<double>() - s) < 0.001)
         best = std::min(best, (Eigen::Vector3d(q["point"][0], q["point"][1], q["point"][2]) -
-                               Eigen::Vector3d(p["origin"][0], p["origin"][1], p["origin"][2])).norm());
+                               Eigen::Vector3d(p["origin"][0], p["origin"][1], p["origin"][2]))
+                                  .norm());
     EXPECT_LT(best, 0.001) << "plane " << p["index"];
   }
   EXPECT_FALSE(planes.contains("esophagus"));
@@ -176,7 +179,8 @@ TEST_F(StomachGeomTool, EsophagusLayerVolumesMatchAnnuli) {
 
 TEST_F(StomachGeomTool, CombinedModelJoinsEsophagusAtTheCardia) {
   const TetMesh mesh = read_msh((root() / "combined" / "combined.msh").string());
-  for (const char* r : {"CM", "LM", "esophagus_mucosa", "esophagus_submucosa", "esophagus_CM", "esophagus_LM", "esophagus_adventitia", "LES"})
+  for (const char* r : {"CM", "LM", "esophagus_mucosa", "esophagus_submucosa", "esophagus_CM", "esophagus_LM",
+                        "esophagus_adventitia", "LES"})
     EXPECT_GE(mesh.region_index(r), 0) << r;
   for (const char* s : {"cavity", "esophagus_lumen", "esophagus_outer", "LM_esophagus_mucosa_interface"})
     EXPECT_GE(mesh.surface_index(s), 0) << s;
@@ -194,7 +198,8 @@ TEST(StomachGeomToolErrors, BadParametersGiveOneLineErrorAndNoOutput) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--set stomach.cm_thickness=-0.001", "field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"},
       {"--set stomach.target_volume=0.003", "stomach.target_volume = 0.003 m^3 is impossible"},
-      {"--set stomach.sections[1].semi_major=1", "field 'stomach.sections[1]' = (missing): is not an object in the file"},
+      {"--set stomach.sections[1].semi_major=1",
+       "field 'stomach.sections[1]' = (missing): is not an object in the file"},
       {"--set stomach.fundus_cap_depth=0.3", "field 'stomach.fundus_cap_depth' = 0.3: allowed [0.001, 0.2] m"},
       {"--params /nonexistent.json", "/nonexistent.json: cannot open the file"},
       {"--model liver", "model"},
@@ -294,7 +299,8 @@ TEST_F(StomachGeomTool, ElementsAreRefinedAtThePylorus) {
     double edge = 0;
     for (int i = 0; i < 4; ++i) {
       c += mesh.nodes.row(mesh.tets(e, i)).transpose() / 4.0;
-      for (int j = i + 1; j < 4; ++j) edge += (mesh.nodes.row(mesh.tets(e, i)) - mesh.nodes.row(mesh.tets(e, j))).norm() / 6.0;
+      for (int j = i + 1; j < 4; ++j)
+        edge += (mesh.nodes.row(mesh.tets(e, i)) - mesh.nodes.row(mesh.tets(e, j))).norm() / 6.0;
     }
     const double d = (c - pylorus).norm();
     if (d < 0.02) near_sum += edge, ++near_n;

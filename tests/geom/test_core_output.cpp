@@ -46,7 +46,8 @@ TEST(CoreAtomicWrite, ReplacesTheFileWholeAndLeavesNoTemporary) {
   const fs::path dir = fresh_folder("replace");
   const std::string path = (dir / "a.txt").string();
   write_atomically(path, [](std::ostream& out) { out << "first\n"; });
-  write_atomically(path, [](std::ostream& out) { out << "second\n"; }, Durability::Fsync);
+  write_atomically(
+      path, [](std::ostream& out) { out << "second\n"; }, Durability::Fsync);
   EXPECT_EQ(contents(path), "second\n");
   EXPECT_TRUE(only_file_is(dir, "a.txt"));
   fs::remove_all(dir);
@@ -57,9 +58,17 @@ TEST(CoreAtomicWrite, AFailingWriterKeepsTheOldFile) {
   const std::string path = (dir / "a.txt").string();
   write_atomically(path, [](std::ostream& out) { out << "good\n"; });
   // A writer that throws half-way, and one whose stream fails without throwing.
-  EXPECT_THROW(write_atomically(path, [](std::ostream& out) { out << "half"; throw std::runtime_error("stop"); }),
+  EXPECT_THROW(write_atomically(path,
+                                [](std::ostream& out) {
+                                  out << "half";
+                                  throw std::runtime_error("stop");
+                                }),
                std::runtime_error);
-  EXPECT_THROW(write_atomically(path, [](std::ostream& out) { out << "half"; out.setstate(std::ios::badbit); }),
+  EXPECT_THROW(write_atomically(path,
+                                [](std::ostream& out) {
+                                  out << "half";
+                                  out.setstate(std::ios::badbit);
+                                }),
                std::runtime_error);
   EXPECT_THROW(write_file_atomically(path, [](const std::string&) {}), std::runtime_error);  // wrote nothing
   EXPECT_EQ(contents(path), "good\n");

@@ -46,7 +46,8 @@ TEST(PlanarCurve, ArcLengthParametrisationIsUniform) {
   for (int i = 0; i < 10; ++i) {
     const double s0 = L * i / 10, s1 = L * (i + 1) / 10;
     double chord_sum = 0;
-    for (int k = 0; k < 100; ++k) chord_sum += (arc.point(s0 + (s1 - s0) * (k + 1) / 100) - arc.point(s0 + (s1 - s0) * k / 100)).norm();
+    for (int k = 0; k < 100; ++k)
+      chord_sum += (arc.point(s0 + (s1 - s0) * (k + 1) / 100) - arc.point(s0 + (s1 - s0) * k / 100)).norm();
     EXPECT_NEAR(chord_sum, s1 - s0, 1e-6 * L);
   }
 }

@@ -39,7 +39,8 @@ TEST(GeometryParams, DefaultsAreValid) {
 }
 
 TEST(GeometryParams, NegativeThicknessNamesFieldValueAndRange) {
-  expect_error({"stomach.cm_thickness=-0.001"}, {"stomach.json: field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"});
+  expect_error({"stomach.cm_thickness=-0.001"},
+               {"stomach.json: field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"});
 }
 
 TEST(GeometryParams, SectionCountAndPylorusIndexAreChecked) {
@@ -50,7 +51,8 @@ TEST(GeometryParams, SectionCountAndPylorusIndexAreChecked) {
 }
 
 TEST(GeometryParams, UnknownKeyIsAnError) {
-  expect_error({"stomach.cm_thicknes=0.003"}, {"field 'stomach.cm_thicknes' = 0.003: unknown key; allowed here: centerline_xz, cm_thickness"});
+  expect_error({"stomach.cm_thicknes=0.003"},
+               {"field 'stomach.cm_thicknes' = 0.003: unknown key; allowed here: centerline_xz, cm_thickness"});
   expect_error({"mesh.sise=0.003"}, {"field 'mesh.sise' = 0.003: unknown key"});
 }
 

@@ -60,7 +60,8 @@ double lm_closed_form() {
 
 /// Samples every boundary face of solid `tag` and checks it is the capped cylinder of radius r
 /// and dome depth d: the lateral face on the cylinder over z in [-kLength, 0], the dome on the
-/// half spheroid above z = 0, one flat end on z = -kLength bounded by the circle of radius r. Returns the largest deviation [m].
+/// half spheroid above z = 0, one flat end on z = -kLength bounded by the circle of radius r. Returns the largest
+/// deviation [m].
 double capped_cylinder_deviation(int tag, double r, double d) {
   gmsh::model::occ::synchronize();
   gmsh::vectorpair faces;
@@ -194,10 +195,11 @@ TEST(MeshStage, MeshOfTheStraightStomachMatchesTheCadVolumesWithPositiveTets) {
     EXPECT_NEAR(v / cad.region_volumes[r] - 1, 0.0, 0.01) << mesh.region_names[r];
     EXPECT_NEAR(v / closed[r] - 1, 0.0, 0.0046) << mesh.region_names[r];
   }
-  std::printf("straight stomach at 5 mm: %ld tets; mesh/CAD - 1: CM %.2e, LM %.2e; mesh/closed form - 1: CM %.2e, LM %.2e\n",
-              static_cast<long>(mesh.tets.rows()), region_volume(mesh, 0) / cad.region_volumes[0] - 1,
-              region_volume(mesh, 1) / cad.region_volumes[1] - 1, region_volume(mesh, 0) / closed[0] - 1,
-              region_volume(mesh, 1) / closed[1] - 1);
+  std::printf(
+      "straight stomach at 5 mm: %ld tets; mesh/CAD - 1: CM %.2e, LM %.2e; mesh/closed form - 1: CM %.2e, LM %.2e\n",
+      static_cast<long>(mesh.tets.rows()), region_volume(mesh, 0) / cad.region_volumes[0] - 1,
+      region_volume(mesh, 1) / cad.region_volumes[1] - 1, region_volume(mesh, 0) / closed[0] - 1,
+      region_volume(mesh, 1) / closed[1] - 1);
 }
 
 TEST(StomachModel, BuildModelChecksEverySurfaceAndWritesOnlyTheListedFiles) {

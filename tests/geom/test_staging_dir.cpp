@@ -66,7 +66,8 @@ TEST(StagingDir, SigtermRemovesTheStagingFolderAndEndsTheProcessByTheSignal) {
     for (;;) ::pause();
   }
   const fs::path staging = out / (".staging-" + std::to_string(child));
-  for (int i = 0; i < 500 && !fs::exists(staging / "ready"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && !fs::exists(staging / "ready"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(fs::exists(staging / "a.vtu"));
   ::kill(child, SIGTERM);
   int status = 0;

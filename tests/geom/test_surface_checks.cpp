@@ -29,8 +29,7 @@ const double kPi = 3.14159265358979323846;
 TriSurface cube(double side, const Eigen::Vector3d& origin) {
   TriSurface s;
   s.vertices.resize(8, 3);
-  for (int i = 0; i < 8; ++i)
-    s.vertices.row(i) = origin + side * Eigen::Vector3d(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  for (int i = 0; i < 8; ++i) s.vertices.row(i) = origin + side * Eigen::Vector3d(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   s.faces.resize(12, 3);
   s.faces << 0, 2, 1, 1, 2, 3,  // z = 0
       4, 5, 6, 5, 7, 6,         // z = side
@@ -224,8 +223,7 @@ TEST(SurfaceChecks, CubesTouchingAtOneVertexAreNonManifold) {
   EXPECT_EQ(rep.boundary_edges, 0);
   EXPECT_EQ(rep.inconsistent_edges, 0);
   EXPECT_FALSE(rep.closed);
-  EXPECT_EQ(failure_of_require(s, "bowtie"),
-            "bowtie: non-manifold (1 vertices where separate fans of faces meet)");
+  EXPECT_EQ(failure_of_require(s, "bowtie"), "bowtie: non-manifold (1 vertices where separate fans of faces meet)");
 }
 
 TEST(SurfaceChecks, OneFlippedFaceGivesThreeInconsistentEdges) {

@@ -89,10 +89,9 @@ TEST(SurfaceIo, RoundTripOfEachFormatKeepsClosedSurfaceAndVolume) {
     double max_corner_error = 0.0;
     for (long f = 0; f < back.faces.rows(); ++f)
       for (int c = 0; c < 3; ++c)
-        max_corner_error = std::max(max_corner_error, (back.vertices.row(back.faces(f, c)) -
-                                                       expected.vertices.row(expected.faces(f, c)))
-                                                          .cwiseAbs()
-                                                          .maxCoeff());
+        max_corner_error = std::max(
+            max_corner_error,
+            (back.vertices.row(back.faces(f, c)) - expected.vertices.row(expected.faces(f, c))).cwiseAbs().maxCoeff());
     EXPECT_EQ(max_corner_error, 0.0);
     const SurfaceReport rep = check_surface(back);
     EXPECT_TRUE(rep.closed);

@@ -37,7 +37,7 @@ Files write_files() {
   const Eigen::Index m = t.s.mesh.tets.rows();
   f.mesh = (f.dir / "tube.vtu").string();
   fiber::write_fiber_mesh(f.mesh, fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
-                                                    Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+                                                   Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
   f.materials = (f.dir / "materials.json").string();
   std::ofstream(f.materials) << R"({"default": {"matrix_modulus": 400}, "layers": {"CM": {"fiber_modulus": 4000}}})";
   f.activation = (f.dir / "activation.json").string();
@@ -102,35 +102,48 @@ std::string union_path(int levels) {
 TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
   const Files f = write_files();
   {
-    const test::ToolRun ok = test::run_tool(kGisim + " check " + write_case(f, good_case()), (f.dir / "stderr").string());
+    const test::ToolRun ok =
+        test::run_tool(kGisim + " check " + write_case(f, good_case()), (f.dir / "stderr").string());
     ASSERT_EQ(ok.status, 0) << ok.err;
   }
   const std::vector<Row> rows = {
-      {"unknown key", [](const Files& f) { return write_case(f, edited([](json& j) { j["colour"] = "red"; })); }, "", "colour",
-       "unknown key; allowed here: "},
-      {"wrong type", [](const Files& f) { return write_case(f, edited([](json& j) { j["time"]["end"] = "long"; })); }, "",
-       "time.end", "must be a number in (0, 1e+09] s"},
+      {"unknown key", [](const Files& f) { return write_case(f, edited([](json& j) { j["colour"] = "red"; })); }, "",
+       "colour", "unknown key; allowed here: "},
+      {"wrong type", [](const Files& f) { return write_case(f, edited([](json& j) { j["time"]["end"] = "long"; })); },
+       "", "time.end", "must be a number in (0, 1e+09] s"},
       {"out of range", [](const Files& f) { return write_case(f, edited([](json& j) { j["time"]["cfl"] = 2; })); }, "",
        "time.cfl", "allowed (0, 1]"},
       {"missing required",
-       [](const Files& f) { return write_case(f, edited([](json& j) { j["fluids"]["inside"].erase("density"); })); }, "",
-       "fluids.inside.density", "required: a number in (0, 100000] kg/m^3"},
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["fluids"]["inside"].erase("density"); })); },
+       "", "fluids.inside.density", "required: a number in (0, 100000] kg/m^3"},
       {"duplicate key",
-       [](const Files& f) { return write_text(f, "case.json", test::with_leading_member(good_case().dump(), R"("time": {"end": 1})")); },
+       [](const Files& f) {
+         return write_text(f, "case.json", test::with_leading_member(good_case().dump(), R"("time": {"end": 1})"));
+       },
        "", "time", "repeats a key of this object"},
-      {"1e400", [](const Files& f) { return write_text(f, "case.json", test::with_leading_member(good_case().dump(), R"("limits": {"max_velocity": 1e400})")); },
+      {"1e400",
+       [](const Files& f) {
+         return write_text(f, "case.json",
+                           test::with_leading_member(good_case().dump(), R"("limits": {"max_velocity": 1e400})"));
+       },
        "", "limits.max_velocity", "within the range of a double"},
       {"nested union depth",
-       [](const Files& f) { return write_case(f, edited([](json& j) { j["initial"]["shape"] = nested_union(40); })); }, "",
-       union_path(32), "at most 32 levels deep"},
+       [](const Files& f) { return write_case(f, edited([](json& j) { j["initial"]["shape"] = nested_union(40); })); },
+       "", union_path(32), "at most 32 levels deep"},
       {"zero normal",
-       [](const Files& f) { return write_case(f, edited([](json& j) { j["initial"]["shape"]["normal"] = {0, 0, 0}; })); }, "",
-       "initial.shape.normal", "must be a non-zero direction"},
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) { j["initial"]["shape"]["normal"] = {0, 0, 0}; }));
+       },
+       "", "initial.shape.normal", "must be a non-zero direction"},
       {"inf in a vector",
-       [](const Files& f) { return write_case(f, edited([](json& j) { j["gravity"] = {0, 0, 1e300}; })); }, "", "gravity",
-       "in [-1e+06, 1e+06] m/s^2"},
+       [](const Files& f) { return write_case(f, edited([](json& j) {
+                                                j["gravity"] = {0, 0, 1e300};
+                                              })); }, "",
+       "gravity", "in [-1e+06, 1e+06] m/s^2"},
       {"structure: unknown coupling kernel",
-       [](const Files& f) { return write_case(f, edited([](json& j) { j["structure"]["coupling"] = {{"kernel", "IB_5"}}; })); },
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) { j["structure"]["coupling"] = {{"kernel", "IB_5"}}; }));
+       },
        "", "structure.coupling.kernel", "one of: IB_4, IB_3, BSPLINE_3"},
       {"structure: cfl out of range",
        [](const Files& f) { return write_case(f, edited([](json& j) { j["structure"]["cfl"] = 0; })); }, "",
@@ -140,7 +153,9 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
        "structure.mesh", "no such file"},
       {"structure: inline material out of range",
        [](const Files& f) {
-         return write_case(f, edited([](json& j) { j["structure"]["materials"] = {{"layers", {{"CM", {{"matrix_modulus", -1}}}}}}; }));
+         return write_case(f, edited([](json& j) {
+                             j["structure"]["materials"] = {{"layers", {{"CM", {{"matrix_modulus", -1}}}}}};
+                           }));
        },
        "", "structure.materials.layers.CM.matrix_modulus", "allowed [1e-06, 1e+12] Pa"},
       {"materials file: unknown key",
@@ -148,7 +163,8 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
          write_text(f, "materials.json", R"({"default": {"C": 400}})");
          return write_case(f, good_case());
        },
-       "materials.json", "default.C", "unknown key; allowed here: bulk_modulus, fiber_modulus, fiber_tension_only, matrix_modulus"},
+       "materials.json", "default.C",
+       "unknown key; allowed here: bulk_modulus, fiber_modulus, fiber_tension_only, matrix_modulus"},
       {"materials file: wrong type",
        [](const Files& f) {
          write_text(f, "materials.json", R"({"layers": {"CM": {"fiber_tension_only": "yes"}}})");
@@ -163,13 +179,16 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
        "materials.json", "default.bulk_modulus", "within the range of a double"},
       {"activation file: plane out of range",
        [](const Files& f) {
-         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 99, "law": "inactive"}]})");
+         write_text(f, "activation.json",
+                    R"({"format": "gisim-activation", "planes": [{"plane": 99, "law": "inactive"}]})");
          return write_case(f, good_case());
        },
        "activation.json", "planes[0].plane", "must be an integer in [1, 64]"},
       {"activation file: plane listed twice",
        [](const Files& f) {
-         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive"}, {"plane": 2, "law": "inactive"}]})");
+         write_text(
+             f, "activation.json",
+             R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive"}, {"plane": 2, "law": "inactive"}]})");
          return write_case(f, good_case());
        },
        "activation.json", "planes[1].plane", "is listed twice"},
@@ -181,7 +200,8 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
        "activation.json", "planes[0].law", "required: one of: inactive, gaussian, hold, ramp"},
       {"activation file: duplicate key",
        [](const Files& f) {
-         write_text(f, "activation.json", R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive", "plane": 3}]})");
+         write_text(f, "activation.json",
+                    R"({"format": "gisim-activation", "planes": [{"plane": 2, "law": "inactive", "plane": 3}]})");
          return write_case(f, good_case());
        },
        "activation.json", "planes[0].plane", "repeats a key"},
@@ -216,7 +236,8 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
     const Files fresh = write_files();
     const std::string case_path = row.write(fresh);
     const test::ToolRun r = test::run_tool(kGisim + " check " + case_path, (fresh.dir / "stderr").string());
-    test::expect_field_error(r, row.name, row.file.empty() ? case_path : (fresh.dir / row.file).string(), row.path, row.allowed);
+    test::expect_field_error(r, row.name, row.file.empty() ? case_path : (fresh.dir / row.file).string(), row.path,
+                             row.allowed);
   }
   fs::remove_all(f.dir);
 }
@@ -226,16 +247,18 @@ TEST(BadInputs, GisimCheckGivesOneLineFileErrors) {
   const std::string err = (f.dir / "stderr").string();
   const std::string folder = (f.dir / "a_folder.json").string();
   fs::create_directories(folder);
-  test::expect_file_error(test::run_tool(kGisim + " check " + folder, err), "a folder", folder, "is a folder, not a JSON file");
+  test::expect_file_error(test::run_tool(kGisim + " check " + folder, err), "a folder", folder,
+                          "is a folder, not a JSON file");
   const std::string missing = (f.dir / "missing.json").string();
-  test::expect_file_error(test::run_tool(kGisim + " check " + missing, err), "missing", missing, "cannot open the file");
+  test::expect_file_error(test::run_tool(kGisim + " check " + missing, err), "missing", missing,
+                          "cannot open the file");
   const std::string broken = write_text(f, "broken.json", R"({"grid": )");
   test::expect_file_error(test::run_tool(kGisim + " check " + broken, err), "invalid", broken, "invalid JSON: .+");
   // The same for a file the case names: a folder given as the materials file.
   fs::create_directories(f.dir / "materials_folder");
   const std::string c = write_case(f, edited([](json& j) { j["structure"]["materials"] = "materials_folder"; }));
-  test::expect_file_error(test::run_tool(kGisim + " check " + c, err), "materials folder", (f.dir / "materials_folder").string(),
-                          "is a folder, not a JSON file");
+  test::expect_file_error(test::run_tool(kGisim + " check " + c, err), "materials folder",
+                          (f.dir / "materials_folder").string(), "is a folder, not a JSON file");
   fs::remove_all(f.dir);
 }
 

@@ -38,13 +38,15 @@ TEST(Boundaries, UniformStreamCarriesHeavySphereUndisturbed) {
   double worst = 0;
   for (int n = 0; n < 16; ++n) {  // the sphere moves 8 cells and stays inside the box
     solver.step(solver.compute_dt(1e9).first);
-    worst = std::max(worst, test::max_face_error(solver, [&](int comp, const std::array<double, 3>&) { return comp == 0 ? U : 0.0; }));
+    worst = std::max(worst, test::max_face_error(
+                                solver, [&](int comp, const std::array<double, 3>&) { return comp == 0 ? U : 0.0; }));
   }
   const Eigen::Vector3d x1 = solver.diagnostics().phases[0].centroid;
   const double drift = (x1 - x0 - Eigen::Vector3d(U * solver.state().time, 0, 0)).norm();
-  std::printf("uniform stream U = %.2f m/s past a sphere (density ratio 1000), 16 steps to t = %.4f s: "
-              "max |u - U| = %.2e m/s, centroid error %.4f h\n",
-              U, solver.state().time, worst, drift / p.grid.h);
+  std::printf(
+      "uniform stream U = %.2f m/s past a sphere (density ratio 1000), 16 steps to t = %.4f s: "
+      "max |u - U| = %.2e m/s, centroid error %.4f h\n",
+      U, solver.state().time, worst, drift / p.grid.h);
   EXPECT_LT(worst, 1e-9 * U);
   EXPECT_LT(drift, 0.05 * p.grid.h);
 }

@@ -92,29 +92,60 @@ TEST(CaseValidation, EveryErrorNamesFileFieldValueAndWhatIsAllowed) {
   const std::vector<Bad> cases = {
       {[](json& j) { j["colour"] = "red"; }, {"case.json: field 'colour' = \"red\"", "unknown key", "grid"}},
       {[](json& j) { j["time"]["ennd"] = 1; }, {"time.ennd", "unknown key", "end"}},
-      {[](json& j) { j["grid"]["cells"] = {0, 8, 16}; }, {"grid.cells", "[1, 4096]"}},
-      {[](json& j) { j["grid"]["upper"] = {0.01, 0.02, 0.02}; }, {"grid.upper", "cubes"}},
+      {[](json& j) {
+         j["grid"]["cells"] = {0, 8, 16};
+       },
+       {"grid.cells", "[1, 4096]"}},
+      {[](json& j) {
+         j["grid"]["upper"] = {0.01, 0.02, 0.02};
+       },
+       {"grid.upper", "cubes"}},
       {[](json& j) { j["fluids"]["inside"]["density"] = -1; }, {"'fluids.inside.density' = -1", "allowed (0"}},
-      {[](json& j) { j["fluids"]["inside"]["density"] = 2.0e6 / 1000; j["fluids"]["outside"]["density"] = 1.0; },
+      {[](json& j) {
+         j["fluids"]["inside"]["density"] = 2.0e6 / 1000;
+         j["fluids"]["outside"]["density"] = 1.0;
+       },
        {"density ratio", "1000"}},
       {[](json& j) { j["fluids"].erase("outside"); }, {"'fluids.outside' = (missing)", "required"}},
-      {[](json& j) { j["boundaries"]["x_low"]["type"] = "sticky"; }, {"'boundaries.x_low.type' = \"sticky\"", "no_slip", "outflow"}},
-      {[](json& j) { j["boundaries"]["x_low"]["type"] = "periodic"; }, {"boundaries.x_low.type", "both x_low and x_high"}},
-      {[](json& j) { j["boundaries"]["z_low"] = {{"type", "inflow"}, {"velocity", {0, 0, 0.1}}}; }, {"outflow"}},
-      {[](json& j) { j["boundaries"]["z_low"] = {{"type", "inflow"}}; }, {"'boundaries.z_low.velocity' = (missing)", "required"}},
+      {[](json& j) { j["boundaries"]["x_low"]["type"] = "sticky"; },
+       {"'boundaries.x_low.type' = \"sticky\"", "no_slip", "outflow"}},
+      {[](json& j) { j["boundaries"]["x_low"]["type"] = "periodic"; },
+       {"boundaries.x_low.type", "both x_low and x_high"}},
+      {[](json& j) {
+         j["boundaries"]["z_low"] = {{"type", "inflow"}, {"velocity", {0, 0, 0.1}}};
+       },
+       {"outflow"}},
+      {[](json& j) {
+         j["boundaries"]["z_low"] = {{"type", "inflow"}};
+       },
+       {"'boundaries.z_low.velocity' = (missing)", "required"}},
       {[](json& j) { j["initial"]["shape"]["type"] = "torus"; }, {"'initial.shape.type' = \"torus\"", "capsule"}},
       {[](json& j) { j["initial"]["shape"].erase("radius"); }, {"'initial.shape.radius' = (missing)", "required"}},
-      {[](json& j) { j["initial"]["shape"] = {{"type", "union"}, {"of", {{{"type", "sphere"}, {"centre", {0, 0, 0}}, {"radius", 1}}}}}; },
+      {[](json& j) {
+         j["initial"]["shape"] = {{"type", "union"},
+                                  {"of", {{{"type", "sphere"}, {"centre", {0, 0, 0}}, {"radius", 1}}}}};
+       },
        {"initial.shape.of[0]"}},
-      {[](json& j) { j["initial"]["shape"] = {{"type", "difference"}, {"of", json::array({j["initial"]["shape"]})}}; },
+      {[](json& j) {
+         j["initial"]["shape"] = {{"type", "difference"}, {"of", json::array({j["initial"]["shape"]})}};
+       },
        {"'initial.shape.of'", "2 or more"}},
       {[](json& j) { j["time"]["cfl"] = 1.5; }, {"'time.cfl' = 1.5", "allowed (0, 1]"}},
       {[](json& j) { j["time"].erase("end"); }, {"'time.end' = (missing)", "required"}},
       {[](json& j) { j["time"]["max_steps"] = 2.5; }, {"'time.max_steps' = 2.5", "integer"}},
-      {[](json& j) { j["gravity"] = {0, -9.81}; }, {"gravity", "3 numbers"}},
+      {[](json& j) {
+         j["gravity"] = {0, -9.81};
+       },
+       {"gravity", "3 numbers"}},
       {[](json& j) { j["pressure"]["tolerance"] = "tight"; }, {"'pressure.tolerance' = \"tight\"", "number"}},
-      {[](json& j) { j["output"]["png_slice"] = {{"axis", "y"}, {"position", 0.5}}; }, {"'output.png_slice.position' = 0.5", "[0, 0.01]"}},
-      {[](json& j) { j["output"]["png_slice"] = {{"field", "vorticity"}}; }, {"output.png_slice.field", "level_set"}},
+      {[](json& j) {
+         j["output"]["png_slice"] = {{"axis", "y"}, {"position", 0.5}};
+       },
+       {"'output.png_slice.position' = 0.5", "[0, 0.01]"}},
+      {[](json& j) {
+         j["output"]["png_slice"] = {{"field", "vorticity"}};
+       },
+       {"output.png_slice.field", "level_set"}},
   };
   for (const Bad& b : cases) {
     json j = small_case();
@@ -122,7 +153,8 @@ TEST(CaseValidation, EveryErrorNamesFileFieldValueAndWhatIsAllowed) {
     const std::string message = error_of(j);
     ASSERT_FALSE(message.empty()) << "accepted: " << j.dump();
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-    for (const std::string& part : b.expect) EXPECT_NE(message.find(part), std::string::npos) << message << "  [missing: " << part << "]";
+    for (const std::string& part : b.expect)
+      EXPECT_NE(message.find(part), std::string::npos) << message << "  [missing: " << part << "]";
   }
 }
 
@@ -140,7 +172,10 @@ TEST(CaseValidation, CliCheckExitCodes) {
   std::ofstream(dir / "syntax.json") << "{\"grid\": ";
   EXPECT_EQ(shell(kGisim + " check " + (dir / "syntax.json").string(), &out), 1);
   EXPECT_NE(out.find("invalid JSON"), std::string::npos) << out;
-  EXPECT_EQ(shell(kGisim + " run " + write_json(dir, "good.json", small_case()) + " --restart " + (dir / "nope.bin").string(), &out), 1);
+  EXPECT_EQ(
+      shell(kGisim + " run " + write_json(dir, "good.json", small_case()) + " --restart " + (dir / "nope.bin").string(),
+            &out),
+      1);
   fs::remove_all(dir);
 }
 

@@ -68,7 +68,8 @@ double manufactured_error(int n, double rho_in, double rho_out, double mu_in, do
           for (int i = 0; i <= g.n[0]; ++i) {
             const auto x = g.position(i, j, k, c);
             const double arg = x[0] - std::sin(t) * std::sin(x[1]);
-            const double phi = std::sin(arg), phi_x = std::cos(arg), phi_y = -std::cos(arg) * std::sin(t) * std::cos(x[1]);
+            const double phi = std::sin(arg), phi_x = std::cos(arg),
+                         phi_y = -std::cos(arg) * std::sin(t) * std::cos(x[1]);
             const double rho = rho_in + (rho_out - rho_in) * H(phi), mu = mu_in + (mu_out - mu_in) * H(phi);
             const double mu_x = (mu_out - mu_in) * dH(phi) * phi_x, mu_y = (mu_out - mu_in) * dH(phi) * phi_y;
             const double U_t = -std::sin(t) * std::sin(x[1]), U_y = std::cos(t) * std::cos(x[1]);
@@ -100,9 +101,7 @@ void expect_second_order(const char* name, const std::function<double(int)>& err
 
 }  // namespace
 
-TEST(Convergence, TaylorGreenVortexIsSecondOrder) {
-  expect_second_order("Taylor-Green", taylor_green_error);
-}
+TEST(Convergence, TaylorGreenVortexIsSecondOrder) { expect_second_order("Taylor-Green", taylor_green_error); }
 
 TEST(Convergence, ManufacturedDensityRatio10IsSecondOrder) {
   expect_second_order("manufactured rho 1:10, mu 1:5",

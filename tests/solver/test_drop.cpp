@@ -29,9 +29,10 @@ TEST(HeavyDrop, ConservesPhaseMassAndStaysDivergenceFree) {
     worst_mass = std::max(worst_mass, std::abs(m_in - m0) / m0);
   }
   const Diagnostics d = solver.diagnostics();
-  std::printf("heavy drop, 40 steps to t = %.4f s: centroid z %.5f -> %.5f m, max |u| %.4f m/s, "
-              "max relative drop-mass change %.3e, max h|div u|/max|u| %.2e\n",
-              solver.state().time, d0.phases[0].centroid[2], d.phases[0].centroid[2], d.max_speed, worst_mass, worst_div);
+  std::printf(
+      "heavy drop, 40 steps to t = %.4f s: centroid z %.5f -> %.5f m, max |u| %.4f m/s, "
+      "max relative drop-mass change %.3e, max h|div u|/max|u| %.2e\n",
+      solver.state().time, d0.phases[0].centroid[2], d.phases[0].centroid[2], d.max_speed, worst_mass, worst_div);
   EXPECT_LT(d.phases[0].centroid[2], d0.phases[0].centroid[2]);  // it falls
   // The level set is not conservative: the rotated-sphere test loses 0.25% per
   // revolution; a deforming drop loses ~1% in this window.

@@ -90,7 +90,8 @@ double max_pressure_difference(const FlowSolver& a, const FlowSolver& b) {
   double mean = 0, count = 0, d = 0;
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i, ++count) mean += a.state().pressure[g.index(i, j, k)] - b.state().pressure[g.index(i, j, k)];
+      for (int i = 0; i < g.n[0]; ++i, ++count)
+        mean += a.state().pressure[g.index(i, j, k)] - b.state().pressure[g.index(i, j, k)];
   mean /= count;
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
@@ -123,7 +124,8 @@ TEST(ForceSource, RhoGSourceDrivesTheChannelLikeGravity) {
   RecordProperty("max_speed_m_s", sci(umax));
   RecordProperty("max_velocity_difference_m_s", sci(du));
   RecordProperty("max_pressure_difference_Pa", sci(dp));
-  std::printf("channel t = %.4g s, max speed %.4g m/s; source vs gravity: velocity %.3g m/s, pressure %.3g Pa\n", t, umax, du, dp);
+  std::printf("channel t = %.4g s, max speed %.4g m/s; source vs gravity: velocity %.3g m/s, pressure %.3g Pa\n", t,
+              umax, du, dp);
   // One fluid, no pressure share: rho g added as a source is gravity's arithmetic, bit for bit.
   EXPECT_EQ(du, 0.0);
   EXPECT_EQ(dp, 0.0);
@@ -176,8 +178,10 @@ TEST(ForceSource, RhoGSourceGrowsRayleighTaylorLikeGravity) {
   RecordProperty("initial_pressure_difference_Pa", sci(p0));
   RecordProperty("max_velocity_difference_m_s", sci(du));
   RecordProperty("max_pressure_difference_Pa", sci(dp));
-  std::printf("Rayleigh-Taylor t = %.4g s, max speed %.4g m/s; source vs gravity: initial pressure %.3g Pa, velocity %.3g m/s, pressure %.3g Pa (%.3g)\n",
-              a.state().time, umax, p0, du, dp, scale);
+  std::printf(
+      "Rayleigh-Taylor t = %.4g s, max speed %.4g m/s; source vs gravity: initial pressure %.3g Pa, velocity %.3g m/s, "
+      "pressure %.3g Pa (%.3g)\n",
+      a.state().time, umax, p0, du, dp, scale);
   // The initial pressure balance divides rho g by rho (g + f / rho): the runs start one
   // rounding apart, and stay at round-off (measured 4e-16 of the speed, 1e-16 of the scale).
   EXPECT_LT(p0, 1e-13 * scale);

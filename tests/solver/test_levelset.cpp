@@ -75,10 +75,13 @@ TEST(LevelSet, ReinitialisationKeepsContourAndRestoresDistance) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const std::ptrdiff_t c = g.index(i, j, k);
-        if (std::abs(exact[c]) > 4 * g.h && std::abs(exact[c]) < 8 * g.h) dist_err = std::max(dist_err, std::abs(phi[c] - exact[c]));
+        if (std::abs(exact[c]) > 4 * g.h && std::abs(exact[c]) < 8 * g.h)
+          dist_err = std::max(dist_err, std::abs(phi[c] - exact[c]));
       }
-  std::printf("reinitialisation: max zero-contour shift %.4f h (crossings vs exact sphere: before %.4f h, after %.4f h), "
-              "max distance error at 4h..8h %.3f h\n", shift / g.h, input_error / g.h, output_error / g.h, dist_err / g.h);
+  std::printf(
+      "reinitialisation: max zero-contour shift %.4f h (crossings vs exact sphere: before %.4f h, after %.4f h), "
+      "max distance error at 4h..8h %.3f h\n",
+      shift / g.h, input_error / g.h, output_error / g.h, dist_err / g.h);
   EXPECT_LT(shift, 0.1 * g.h);
   EXPECT_LT(dist_err, 0.5 * g.h);
 }
@@ -100,8 +103,8 @@ TEST(LevelSet, ReinitialisationOfADistanceFunctionIsIdempotent) {
   for (int r = 0; r < 5; ++r) reinitialise(g, bc, phi, work);
   const double v6 = phase_measures(g, phi, eps)[0].volume;
   const double exact = M_PI * 0.15 * 0.15 * 0.4 + 4.0 / 3.0 * M_PI * std::pow(0.15, 3);
-  std::printf("capsule: volume %.6f (exact %.6f), change over 5 more reinitialisations %.2e, contour shift %.2e h\n", v1,
-              exact, (v6 - v1) / v1, max_contour_shift(g, once, phi) / g.h);
+  std::printf("capsule: volume %.6f (exact %.6f), change over 5 more reinitialisations %.2e, contour shift %.2e h\n",
+              v1, exact, (v6 - v1) / v1, max_contour_shift(g, once, phi) / g.h);
   EXPECT_EQ(max_contour_shift(g, once, phi), 0.0);
   EXPECT_NEAR(v6, v1, 1e-12 * v1);
   EXPECT_NEAR(v1, exact, 0.01 * exact);
@@ -133,7 +136,8 @@ TEST(LevelSet, SphereRotatedOneRevolutionReturns) {
     phi0 = phi;
     for (int stage = 0; stage < 3; ++stage) {
       level_set_advection_rhs(g, u, phi, 12 * g.h, rhs);
-      for (std::size_t i = 0; i < phi.size(); ++i) phi[i] = alpha[stage] * phi0[i] + (1 - alpha[stage]) * (phi[i] + dt * rhs[i]);
+      for (std::size_t i = 0; i < phi.size(); ++i)
+        phi[i] = alpha[stage] * phi0[i] + (1 - alpha[stage]) * (phi[i] + dt * rhs[i]);
       fill_cell_ghosts(g, bc, phi);
     }
     if (s % 10 == 0) reinitialise(g, bc, phi, work, 15 * g.h);
@@ -147,10 +151,11 @@ TEST(LevelSet, SphereRotatedOneRevolutionReturns) {
         mismatch += std::abs(smoothed_heaviside(phi[c], eps) - smoothed_heaviside(initial[c], eps)) * g.cell_volume();
       }
   const double volume_change = (volume1 - volume0) / volume0, shape_error = mismatch / volume0;
-  std::printf("sphere R=%.2f (%.1f cells), %d steps: volume change %.3f%%, shape error |H1-H0| volume / V = %.3f%%, "
-              "exact volume %.5f vs initial %.5f\n",
-              sphere.radius, sphere.radius / g.h, steps, 100 * volume_change, 100 * shape_error,
-              4.0 / 3.0 * M_PI * std::pow(sphere.radius, 3), volume0);
+  std::printf(
+      "sphere R=%.2f (%.1f cells), %d steps: volume change %.3f%%, shape error |H1-H0| volume / V = %.3f%%, "
+      "exact volume %.5f vs initial %.5f\n",
+      sphere.radius, sphere.radius / g.h, steps, 100 * volume_change, 100 * shape_error,
+      4.0 / 3.0 * M_PI * std::pow(sphere.radius, 3), volume0);
   EXPECT_LT(std::abs(volume_change), 0.01);
   EXPECT_LT(shape_error, 0.05);
 }

@@ -98,7 +98,8 @@ TEST(Output, CsvTableRestartDropsLaterAndPartialRows) {
   again.open(true, 1);
   again.flush();
   std::ifstream in2(path);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in2), std::istreambuf_iterator<char>()), "step,value_m\n0,1.5\n1,2.5\n");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in2), std::istreambuf_iterator<char>()),
+            "step,value_m\n0,1.5\n1,2.5\n");
   // A fresh run writes only the header.
   CsvTable fresh(path.string(), table.columns());
   fresh.open(false, 0);

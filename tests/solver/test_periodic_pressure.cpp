@@ -74,7 +74,8 @@ void solve_and_check(const Slab& slab, double density_ratio) {
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i)
-        rhs[g.index(i, j, k)] = std::sin(0.7 * i + 0.3 * j) * std::cos(0.45 * k) + 0.1 * std::sin(1.3 * j + 0.2 * i * k);
+        rhs[g.index(i, j, k)] =
+            std::sin(0.7 * i + 0.3 * j) * std::cos(0.45 * k) + 0.1 * std::sin(1.3 * j + 0.2 * i * k);
   PoissonSolver solver(g, bc);
   const double tolerance = 1e-9;
   const PoissonStats stats = solver.solve(beta, rhs, q, tolerance, 200);

@@ -37,14 +37,14 @@ constexpr double kOutflowEnd = 5e-6;  // cumulative outflow at t = 3.6 s [m^3]
 
 /// What a synthetic run looks like; defaults give a run that passes every observation.
 struct Synthetic {
-  double lag_s = 0.05;                  ///< every Gaussian plane's area minimum at t_avg + lag
-  std::map<int, double> plane_lag_s;    ///< per-plane overrides of lag_s
-  std::map<int, double> plane_depth;    ///< per-plane overrides of the dip depth r_max
-  double volume_loss_per_outflow = 1;   ///< cavity loses this times the outflow
-  int inverted_row = -1;                ///< row with 2 inverted elements and det F = -0.1
-  std::string omit_column;              ///< left out of diagnostics.csv
-  std::string bad_min_J;                ///< text written as min_J in row 10
-  int section_rows = kRows;             ///< fewer: sections.csv lags behind (a running solver)
+  double lag_s = 0.05;                 ///< every Gaussian plane's area minimum at t_avg + lag
+  std::map<int, double> plane_lag_s;   ///< per-plane overrides of lag_s
+  std::map<int, double> plane_depth;   ///< per-plane overrides of the dip depth r_max
+  double volume_loss_per_outflow = 1;  ///< cavity loses this times the outflow
+  int inverted_row = -1;               ///< row with 2 inverted elements and det F = -0.1
+  std::string omit_column;             ///< left out of diagnostics.csv
+  std::string bad_min_J;               ///< text written as min_J in row 10
+  int section_rows = kRows;            ///< fewer: sections.csv lags behind (a running solver)
   bool run_summary = false;
 };
 
@@ -79,10 +79,21 @@ std::string write_run(const std::string& name, const Synthetic& s) {
   temp_dirs.dirs.push_back(dir);
   fs::create_directories(dir);
 
-  const std::vector<std::string> diag_names = {
-      "step", "t_s", "dt_s", "kinetic_energy_J", "max_speed_m_s", "wall_s", "cavity_volume_m3", "outflow_rate_m3_s",
-      "outflow_m3", "structure_kinetic_energy_J", "elastic_energy_J", "structure_max_speed_m_s", "min_J",
-      "inverted_elements", "interaction_points"};
+  const std::vector<std::string> diag_names = {"step",
+                                               "t_s",
+                                               "dt_s",
+                                               "kinetic_energy_J",
+                                               "max_speed_m_s",
+                                               "wall_s",
+                                               "cavity_volume_m3",
+                                               "outflow_rate_m3_s",
+                                               "outflow_m3",
+                                               "structure_kinetic_energy_J",
+                                               "elastic_energy_J",
+                                               "structure_max_speed_m_s",
+                                               "min_J",
+                                               "inverted_elements",
+                                               "interaction_points"};
   std::ofstream diag(dir / "diagnostics.csv");
   diag.precision(17);
   for (std::size_t c = 0; c < diag_names.size(); ++c)
@@ -93,8 +104,10 @@ std::string write_run(const std::string& name, const Synthetic& s) {
     const bool inverted = k == s.inverted_row;
     std::ostringstream min_J;
     min_J.precision(17);
-    if (k == 10 && !s.bad_min_J.empty()) min_J << s.bad_min_J;
-    else min_J << (inverted ? -0.1 : 1 - 0.3 * dip(s, 8, t));
+    if (k == 10 && !s.bad_min_J.empty())
+      min_J << s.bad_min_J;
+    else
+      min_J << (inverted ? -0.1 : 1 - 0.3 * dip(s, 8, t));
     std::map<std::string, std::string> v;
     const auto put = [&](const std::string& n, double x) {
       std::ostringstream o;
@@ -220,8 +233,8 @@ TEST(PeristalsisReport, LateMinimumFailsTheTravelCheck) {
 
 TEST(PeristalsisReport, PlanesTooWeakToTimeAreReportedNotJudged) {
   Synthetic s;
-  s.plane_depth[4] = 0.02;   // narrows 2%: below the 5% needed to time its minimum
-  s.plane_lag_s[4] = -0.4;   // and its flat minimum lies far from t_avg
+  s.plane_depth[4] = 0.02;  // narrows 2%: below the 5% needed to time its minimum
+  s.plane_lag_s[4] = -0.4;  // and its flat minimum lies far from t_avg
   const auto& tr = report_of("weak", s).travel;
   ASSERT_EQ(tr.planes.front().plane, 4);
   EXPECT_FALSE(tr.planes.front().timed);
@@ -229,7 +242,7 @@ TEST(PeristalsisReport, PlanesTooWeakToTimeAreReportedNotJudged) {
   EXPECT_NEAR(tr.max_abs_lag_s, 0.05, 1e-9);  // the timed planes' lag only
   EXPECT_TRUE(tr.pass);
 
-  s.plane_depth[4] = 0.06;   // deep enough to be timed: its 0.4 s lag fails the check
+  s.plane_depth[4] = 0.06;  // deep enough to be timed: its 0.4 s lag fails the check
   EXPECT_FALSE(report_of("weak_timed", s).travel.pass);
 }
 
@@ -243,7 +256,7 @@ TEST(PeristalsisReport, RetrogradeJetAtTheRing) {
   EXPECT_EQ(jet.peak_retrograde_min_plane, 10);
   EXPECT_NEAR(jet.wave_start_s, 1.0, 1e-12);
   EXPECT_NEAR(jet.wave_end_s, 3.25, 1e-12);
-  EXPECT_EQ(jet.wave_rows, 451);                                 // t = 1.0 .. 3.25 s
+  EXPECT_EQ(jet.wave_rows, 451);                                   // t = 1.0 .. 3.25 s
   EXPECT_NEAR(jet.retrograde_row_fraction, 301.0 / 451.0, 1e-12);  // t = 1.5 .. 3.0 s
   EXPECT_TRUE(jet.pass);
 }

@@ -42,13 +42,14 @@ TEST(PeristalsisSmoke, RetrogradeJetAtTheContractingRing) {
   RecordProperty("peak_retrograde_speed_m_s", std::to_string(j.at("peak_retrograde_speed_m_s").get<double>()));
   EXPECT_TRUE(j.at("pass").get<bool>());
   EXPECT_GT(j.at("peak_retrograde_speed_m_s").get<double>(), 0.005);  // cm/s jets, not noise
-  EXPECT_GT(j.at("retrograde_row_fraction").get<double>(), 0.5);     // during most of the wave
+  EXPECT_GT(j.at("retrograde_row_fraction").get<double>(), 0.5);      // during most of the wave
 }
 
 TEST(PeristalsisSmoke, PylorusLetsASmallVolumeOutThatAccountsForTheCavityLoss) {
   const auto o = summary().at("pylorus_open");
   const double outflow = o.at("outflow_m3").get<double>(), dV = o.at("volume_change_m3").get<double>();
-  RecordProperty("outflow_fraction_of_initial_volume", std::to_string(o.at("outflow_fraction_of_initial_volume").get<double>()));
+  RecordProperty("outflow_fraction_of_initial_volume",
+                 std::to_string(o.at("outflow_fraction_of_initial_volume").get<double>()));
   RecordProperty("balance_error_relative", std::to_string(o.at("balance_error_relative").get<double>()));
   EXPECT_GT(outflow, 0);
   EXPECT_LT(o.at("outflow_fraction_of_initial_volume").get<double>(), 0.01);  // "a small amount"

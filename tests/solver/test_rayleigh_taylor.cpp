@@ -23,10 +23,9 @@ namespace {
 double dispersion_determinant(double n, double k, double g, double r1, double m1, double r2, double m2) {
   const double q1 = std::sqrt(k * k + n * r1 / m1), q2 = std::sqrt(k * k + n * r2 / m2);
   Eigen::Matrix4d M;
-  M << 1, 1, -1, -1,
-      k, q1, k, q2,
-      2 * m1 * k * k, m1 * (q1 * q1 + k * k), -2 * m2 * k * k, -m2 * (q2 * q2 + k * k),
-      r1 * n / k + 2 * m1 * k + (r1 - r2) * g / n, 2 * m1 * q1 + (r1 - r2) * g / n, r2 * n / k + 2 * m2 * k, 2 * m2 * q2;
+  M << 1, 1, -1, -1, k, q1, k, q2, 2 * m1 * k * k, m1 * (q1 * q1 + k * k), -2 * m2 * k * k, -m2 * (q2 * q2 + k * k),
+      r1 * n / k + 2 * m1 * k + (r1 - r2) * g / n, 2 * m1 * q1 + (r1 - r2) * g / n, r2 * n / k + 2 * m2 * k,
+      2 * m2 * q2;
   return M.determinant();
 }
 
@@ -37,8 +36,10 @@ double viscous_growth_rate(double k, double g, double r1, double m1, double r2, 
   const double f_lo = dispersion_determinant(lo, k, g, r1, m1, r2, m2);
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if ((dispersion_determinant(mid, k, g, r1, m1, r2, m2) > 0) == (f_lo > 0)) lo = mid;
-    else hi = mid;
+    if ((dispersion_determinant(mid, k, g, r1, m1, r2, m2) > 0) == (f_lo > 0))
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -108,8 +109,9 @@ TEST(RayleighTaylor, SingleModeGrowsAtViscousLinearRate) {
   }
   const double n_measured = std::acosh((amp[0] + amp[2]) / (2 * amp[1])) / tau;
   const double error = std::abs(n_measured - n_theory) / n_theory;
-  std::printf("Rayleigh-Taylor k=%.1f 1/m, nu=%.1e m^2/s: growth rate measured %.3f 1/s, viscous theory %.3f 1/s "
-              "(inviscid %.3f), error %.2f%%, amplitude %.2e -> %.2e m\n",
-              k, nu, n_measured, n_theory, n_inviscid, 100 * error, amp[0], amp[2]);
+  std::printf(
+      "Rayleigh-Taylor k=%.1f 1/m, nu=%.1e m^2/s: growth rate measured %.3f 1/s, viscous theory %.3f 1/s "
+      "(inviscid %.3f), error %.2f%%, amplitude %.2e -> %.2e m\n",
+      k, nu, n_measured, n_theory, n_inviscid, 100 * error, amp[0], amp[2]);
   EXPECT_LT(error, 0.05);
 }

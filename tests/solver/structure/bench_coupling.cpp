@@ -39,8 +39,9 @@ int main(int argc, char** argv) {
     const StructureMesh s = read_structure_vtu(argv[1]);
     ElasticModel model(s.mesh.nodes, s.mesh.tets, s.fiber, element_materials(s, MaterialTable{}));
     const geom::Points3& X = s.mesh.nodes;
-    std::printf("bench-coupling: %ld tets, %ld nodes, %d threads\n", static_cast<long>(X.rows() ? s.mesh.tets.rows() : 0),
-                static_cast<long>(X.rows()), omp_get_max_threads());
+    std::printf("bench-coupling: %ld tets, %ld nodes, %d threads\n",
+                static_cast<long>(X.rows() ? s.mesh.tets.rows() : 0), static_cast<long>(X.rows()),
+                omp_get_max_threads());
     // A deformed state: 2% uniform stretch with fibers at lambda 0.8 (forces are not zero).
     geom::Points3 x = 1.02 * X, f;
     model.set_fiber_rest_lengths(Eigen::VectorXd::Constant(model.element_count(), 0.8));
@@ -81,8 +82,8 @@ int main(int argc, char** argv) {
       for (int r = 0; r < reps; ++r) ib.interpolate(field, points.positions(), U);
       const double t_interp = seconds_since(t0) / reps;
       const double n = static_cast<double>(points.count());
-      std::printf("  h = %.4g m: grid %d x %d x %d, %ld interaction points (%.1f per tet), placement %.4f s\n", h, g.n[0],
-                  g.n[1], g.n[2], static_cast<long>(points.count()), n / s.mesh.tets.rows(), t_points);
+      std::printf("  h = %.4g m: grid %d x %d x %d, %ld interaction points (%.1f per tet), placement %.4f s\n", h,
+                  g.n[0], g.n[1], g.n[2], static_cast<long>(points.count()), n / s.mesh.tets.rows(), t_points);
       std::printf("    spread      %.4f s  %.3g points/s\n", t_spread, n / t_spread);
       std::printf("    interpolate %.4f s  %.3g points/s\n", t_interp, n / t_interp);
 
@@ -94,7 +95,8 @@ int main(int argc, char** argv) {
       FlowSolver fluid(fp);
       ElasticModel active(s.mesh.nodes, s.mesh.tets, s.fiber, element_materials(s, MaterialTable{}));
       Eigen::VectorXd lambda;
-      ActivationSchedule::load(GISIM_DATA_DIR "/activation_table2.json").element_rest_lengths(s.activation_plane, 2.0, lambda);
+      ActivationSchedule::load(GISIM_DATA_DIR "/activation_table2.json")
+          .element_rest_lengths(s.activation_plane, 2.0, lambda);
       active.set_fiber_rest_lengths(lambda);
       IBFECoupling fsi(fluid, active);
       const double dt = std::min(0.5 * fsi.structure_dt(1000), fluid.compute_dt(1e9).first);
@@ -104,8 +106,9 @@ int main(int argc, char** argv) {
       const double t_step = seconds_since(t0) / fsi_steps;
       const IBFETimes& times = fsi.times();
       const double total = times.structure_forces + times.coupling + times.fluid;
-      std::printf("    IBFE step (dt %.3g s): %.3f s; structure forces %.1f%%, coupling %.1f%%, fluid %.1f%%\n", dt, t_step,
-                  100 * times.structure_forces / total, 100 * times.coupling / total, 100 * times.fluid / total);
+      std::printf("    IBFE step (dt %.3g s): %.3f s; structure forces %.1f%%, coupling %.1f%%, fluid %.1f%%\n", dt,
+                  t_step, 100 * times.structure_forces / total, 100 * times.coupling / total,
+                  100 * times.fluid / total);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_coupling: %s\n", e.what());

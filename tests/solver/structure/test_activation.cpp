@@ -12,15 +12,17 @@ using namespace gisim::solver;
 
 namespace {
 
-ActivationSchedule table2() { return ActivationSchedule::load(std::string(GISIM_DATA_DIR) + "/activation_table2.json"); }
+ActivationSchedule table2() {
+  return ActivationSchedule::load(std::string(GISIM_DATA_DIR) + "/activation_table2.json");
+}
 
 }  // namespace
 
 TEST(Activation, ShippedTableIsTable2) {
   const ActivationSchedule s = table2();
   // Table 2 of the paper: plane, t_a, t_b, r_max for the travelling wave.
-  const double rows[8][4] = {{4, 1.0, 1.5, 0.2},   {5, 1.25, 1.75, 0.3}, {6, 1.5, 2.0, 0.4},   {7, 1.75, 2.25, 0.5},
-                             {8, 2.0, 2.5, 0.5},   {9, 2.25, 2.75, 0.5}, {10, 2.5, 3.0, 0.5},  {11, 2.75, 3.25, 0.5}};
+  const double rows[8][4] = {{4, 1.0, 1.5, 0.2}, {5, 1.25, 1.75, 0.3}, {6, 1.5, 2.0, 0.4},  {7, 1.75, 2.25, 0.5},
+                             {8, 2.0, 2.5, 0.5}, {9, 2.25, 2.75, 0.5}, {10, 2.5, 3.0, 0.5}, {11, 2.75, 3.25, 0.5}};
   for (const auto& r : rows) {
     const int plane = static_cast<int>(r[0]);
     const double t_avg = 0.5 * (r[1] + r[2]);

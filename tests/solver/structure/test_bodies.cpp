@@ -155,7 +155,8 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
     const double band_change = 1 - band.back() / band.front(), away_change = std::abs(1 - away.back() / away.front());
     EXPECT_GT(band_change, 0.05) << prefix;
     EXPECT_LT(away_change, 0.5 * band_change) << prefix;
-    const auto volume = diag.column(prefix + columns::cavity_volume.name), out = diag.column(prefix + columns::outflow.name);
+    const auto volume = diag.column(prefix + columns::cavity_volume.name),
+               out = diag.column(prefix + columns::outflow.name);
     const double dV = volume.back() - volume.front();
     RecordProperty(prefix + "band_area_reduction", test::sci(band_change));
     RecordProperty(prefix + "balance_relative", test::sci(std::abs(dV + out.back()) / std::abs(dV)));
@@ -164,7 +165,8 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
     for (double j : diag.column(prefix + columns::min_J.name)) EXPECT_GT(j, 0.5) << prefix;
   }
   // The pair's diagnostics agree to round-off.
-  const auto va = diag.column(columns::cavity_volume.name), vb = diag.column(std::string("tube_b_") + columns::cavity_volume.name);
+  const auto va = diag.column(columns::cavity_volume.name),
+             vb = diag.column(std::string("tube_b_") + columns::cavity_volume.name);
   for (std::size_t r = 0; r < va.size(); ++r) EXPECT_NEAR(va[r], vb[r], 1e-9 * va[0]) << "row " << r;
 
   for (const char* f : {"structure.pvd", "tube_b.pvd", "structure_000000.vtu", "tube_b_000000.vtu", "run.pvd",

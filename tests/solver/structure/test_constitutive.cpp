@@ -73,9 +73,11 @@ TEST(Material, StressIsTheDerivativeOfTheEnergyDensity) {
         Eigen::Matrix3d Fp = F, Fm = F;
         Fp(k / 3, k % 3) += eps;
         Fm(k / 3, k % 3) -= eps;
-        const double dpsi = (strain_energy_density(Fp, a, lambda, mat) - strain_energy_density(Fm, a, lambda, mat)) / (2 * eps);
+        const double dpsi =
+            (strain_energy_density(Fp, a, lambda, mat) - strain_energy_density(Fm, a, lambda, mat)) / (2 * eps);
         EXPECT_NEAR(dpsi, P(k / 3, k % 3), 1e-6 * P.norm()) << "component " << k;
-        const Eigen::Matrix3d dP = (first_piola_kirchhoff(Fp, a, lambda, mat) - first_piola_kirchhoff(Fm, a, lambda, mat)) / (2 * eps);
+        const Eigen::Matrix3d dP =
+            (first_piola_kirchhoff(Fp, a, lambda, mat) - first_piola_kirchhoff(Fm, a, lambda, mat)) / (2 * eps);
         for (int i = 0; i < 9; ++i) EXPECT_NEAR(dP(i / 3, i % 3), A(i, k), 1e-6 * A.norm());
       }
     }
@@ -234,10 +236,12 @@ TEST(StructureMesh, ReadsTheFiberVtuAndRejectsBadFields) {
 
   expect_error(write_fiber_vtu(t, "nofiber.vtu", [](geom::CellFields& f) { f.reals.clear(); }), "fiber");
   expect_error(write_fiber_vtu(t, "kind.vtu", [](geom::CellFields& f) { f.ints[0].second(3) = 5; }), "fiber_kind");
-  expect_error(write_fiber_vtu(t, "plane.vtu", [](geom::CellFields& f) { f.ints[1].second(2) = -1; }), "activation_plane");
+  expect_error(write_fiber_vtu(t, "plane.vtu", [](geom::CellFields& f) { f.ints[1].second(2) = -1; }),
+               "activation_plane");
   expect_error(write_fiber_vtu(t, "unit.vtu", [](geom::CellFields& f) { f.reals[0].second.row(1) *= 1.01; }), "fiber");
   expect_error(write_fiber_vtu(t, "zero.vtu", [](geom::CellFields& f) { f.ints[0].second(1) = 0; }), "fiber");
-  expect_error(write_fiber_vtu(t, "nan.vtu", [](geom::CellFields& f) { f.reals[0].second(0, 1) = std::nan(""); }), "fiber");
+  expect_error(write_fiber_vtu(t, "nan.vtu", [](geom::CellFields& f) { f.reals[0].second(0, 1) = std::nan(""); }),
+               "fiber");
 }
 
 TEST(MaterialTable, ParsesLayersAndRejectsUnknownKeys) {

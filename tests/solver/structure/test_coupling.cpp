@@ -131,7 +131,10 @@ TEST(MacInteraction, InterpolatesLinearVelocityExactlyAndConservesForce) {
       ib.interpolate(u, X, U);
       double worst = 0;
       for (Eigen::Index q = 0; q < X.rows(); ++q)
-        worst = std::max(worst, (U.row(q).transpose() - b - (uniform ? Eigen::Vector3d::Zero() : Eigen::Vector3d(A * X.row(q).transpose()))).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (U.row(q).transpose() - b -
+                                 (uniform ? Eigen::Vector3d::Zero() : Eigen::Vector3d(A * X.row(q).transpose())))
+                                    .cwiseAbs()
+                                    .maxCoeff());
       EXPECT_LT(worst, 1e-15) << to_string(k) << (uniform ? " uniform" : " linear");
     }
   }
@@ -180,7 +183,8 @@ TEST(MacInteraction, PeriodicFoldKeepsAdjointnessAndTotalForceOnTheUnknowns) {
   // Points across the periodic x and z boundaries (stencils reach ghosts), inside along y.
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> ux(g.lower[0] - 1.5 * g.h, g.lower[0] + 1.5 * g.h),
-      uy(g.lower[1] + 3 * g.h, g.lower[1] + (g.n[1] - 3) * g.h), uz(g.lower[2] + (g.n[2] - 1.5) * g.h, g.lower[2] + (g.n[2] + 1.5) * g.h);
+      uy(g.lower[1] + 3 * g.h, g.lower[1] + (g.n[1] - 3) * g.h),
+      uz(g.lower[2] + (g.n[2] - 1.5) * g.h, g.lower[2] + (g.n[2] + 1.5) * g.h);
   std::normal_distribution<double> n01;
   geom::Points3 X(400, 3), F(400, 3);
   for (Eigen::Index q = 0; q < X.rows(); ++q) {
@@ -263,7 +267,8 @@ TEST(InteractionPoints, DensityFollowsTheDeformedSizeAndCoversEveryElement) {
     for (Eigen::Index e = 0; e < t.s.mesh.tets.rows(); e += 7) {
       double longest = 0;
       for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (x.row(t.s.mesh.tets(e, a)) - x.row(t.s.mesh.tets(e, b))).norm());
+        for (int b = a + 1; b < 4; ++b)
+          longest = std::max(longest, (x.row(t.s.mesh.tets(e, a)) - x.row(t.s.mesh.tets(e, b))).norm());
       EXPECT_EQ(pts.subdivision(e), std::max(1, static_cast<int>(std::ceil(longest / h))));
       largest_order = std::max(largest_order, pts.subdivision(e));
       // Mean spacing of the element's points: (V / n^3)^(1/3) <= h / 2 (point_density 2).
@@ -284,8 +289,10 @@ TEST(InteractionPoints, DensityFollowsTheDeformedSizeAndCoversEveryElement) {
         worst_gap = std::max(worst_gap, nearest);
       }
     }
-    RecordProperty("max_gap_over_h_stretch_" + std::to_string(static_cast<int>(10 * stretch)), test::sci(worst_gap / h));
-    RecordProperty("max_mean_spacing_over_h_stretch_" + std::to_string(static_cast<int>(10 * stretch)), test::sci(worst_spacing / h));
+    RecordProperty("max_gap_over_h_stretch_" + std::to_string(static_cast<int>(10 * stretch)),
+                   test::sci(worst_gap / h));
+    RecordProperty("max_mean_spacing_over_h_stretch_" + std::to_string(static_cast<int>(10 * stretch)),
+                   test::sci(worst_spacing / h));
     EXPECT_LE(worst_spacing, 0.5 * h) << "stretch " << stretch;
     EXPECT_LT(worst_gap, 0.5 * h) << "stretch " << stretch;
     if (stretch > 1) {

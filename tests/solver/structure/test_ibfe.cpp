@@ -33,10 +33,9 @@ geom::TetMesh hollow_cube(int n, int wall, double d) {
   m.nodes.resize((n + 1) * (n + 1) * (n + 1), 3);
   for (int k = 0; k <= n; ++k)
     for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) m.nodes.row(node(i, j, k)) << d * (i - 0.5 * n), d * (j - 0.5 * n), d * (k - 0.5 * n);
-  auto in_wall = [&](int i, int j, int k) {
-    return std::min({i, j, k, n - 1 - i, n - 1 - j, n - 1 - k}) < wall;
-  };
+      for (int i = 0; i <= n; ++i)
+        m.nodes.row(node(i, j, k)) << d * (i - 0.5 * n), d * (j - 0.5 * n), d * (k - 0.5 * n);
+  auto in_wall = [&](int i, int j, int k) { return std::min({i, j, k, n - 1 - i, n - 1 - j, n - 1 - k}) < wall; };
   static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   std::vector<std::array<int, 4>> tets;
   for (int k = 0; k < n; ++k)
@@ -137,9 +136,9 @@ geom::TetMesh spherical_shell(int n, int wall, double r_in, double r_out) {
 double min_tet_volume(const geom::TetMesh& m) {
   double v = HUGE_VAL;
   for (Eigen::Index e = 0; e < m.tets.rows(); ++e)
-    v = std::min(v, geom::tet_signed_volume(m.nodes.row(m.tets(e, 0)).transpose(), m.nodes.row(m.tets(e, 1)).transpose(),
-                                            m.nodes.row(m.tets(e, 2)).transpose(),
-                                            m.nodes.row(m.tets(e, 3)).transpose()));
+    v = std::min(v,
+                 geom::tet_signed_volume(m.nodes.row(m.tets(e, 0)).transpose(), m.nodes.row(m.tets(e, 1)).transpose(),
+                                         m.nodes.row(m.tets(e, 2)).transpose(), m.nodes.row(m.tets(e, 3)).transpose()));
   return v;
 }
 
@@ -169,7 +168,8 @@ TEST(IBFE, StretchedSphericalShellRelaxesWithoutLeakOrEnergyGain) {
     ib.positions().row(i) << s * m.nodes(i, 0), m.nodes(i, 1) / std::sqrt(s), m.nodes(i, 2) / std::sqrt(s);
   const auto cavity = oriented_boundary_triangles(m.nodes, m.tets, m.tris);
   // The inscribed cavity polyhedron falls short of the ball by O((h/r)^2): checks the mapping.
-  const double v_reference = -enclosed_volume(m.nodes, cavity), v_ball = 4.0 / 3.0 * std::acos(-1.0) * std::pow(r_in, 3);
+  const double v_reference = -enclosed_volume(m.nodes, cavity),
+               v_ball = 4.0 / 3.0 * std::acos(-1.0) * std::pow(r_in, 3);
   ASSERT_LT(v_reference, v_ball);
   ASSERT_GT(v_reference, 0.97 * v_ball);
   const double v0 = -enclosed_volume(ib.positions(), cavity);
@@ -231,11 +231,11 @@ TEST(IBFE, StretchedSphericalShellRelaxesWithoutLeakOrEnergyGain) {
   RecordProperty("variance_ratio_x_over_y_start", test::sci(anisotropy0));
   RecordProperty("variance_ratio_x_over_y_end", test::sci(shape));
   EXPECT_LT(worst_volume, 0.01);
-  EXPECT_LT(e_end, 0.5 * e0);                      // it did relax
+  EXPECT_LT(e_end, 0.5 * e0);                       // it did relax
   EXPECT_LT(shape, 1 + (anisotropy0 - 1) * 2 / 3);  // at least a third of the way back to the sphere
-  EXPECT_LT(spread, spread0 * 2 / 3);              // and so did the cavity surface
-  EXPECT_LT(e_end + k_end, e0);                    // and lost energy overall
-  EXPECT_LT(worst_gain, 1e-3);                     // no step creates energy beyond time-stepping error
+  EXPECT_LT(spread, spread0 * 2 / 3);               // and so did the cavity surface
+  EXPECT_LT(e_end + k_end, e0);                     // and lost energy overall
+  EXPECT_LT(worst_gain, 1e-3);                      // no step creates energy beyond time-stepping error
 }
 
 TEST(IBFE, RestartFromCheckpointsIsBitForBit) {
@@ -244,7 +244,8 @@ TEST(IBFE, RestartFromCheckpointsIsBitForBit) {
   const std::vector<ElementMaterial> mats(m.tets.rows(), ElementMaterial{400, 0.0, 4000, false});
   const geom::Points3 no_fiber = geom::Points3::Zero(m.tets.rows(), 3);
   auto stretched = [&](IBFECoupling& ib) {
-    for (Eigen::Index i = 0; i < m.nodes.rows(); ++i) ib.positions().row(i) << 1.1 * m.nodes(i, 0), m.nodes(i, 1), m.nodes(i, 2);
+    for (Eigen::Index i = 0; i < m.nodes.rows(); ++i)
+      ib.positions().row(i) << 1.1 * m.nodes(i, 0), m.nodes(i, 1), m.nodes(i, 2);
   };
   const auto dir = std::filesystem::temp_directory_path() / "gisim_structure_test";
   std::filesystem::create_directories(dir);

@@ -64,7 +64,8 @@ SymmetricTube make_symmetric_tube(double A, double B, double L, int nr, int nt, 
     m.tets.row(m0 + e) << image(h.tets(e, 0)), image(h.tets(e, 2)), image(h.tets(e, 1)), image(h.tets(e, 3));
   m.tris.resize(2 * k0, 3);
   m.tris.topRows(k0) = h.tris;
-  for (Eigen::Index k = 0; k < k0; ++k) m.tris.row(k0 + k) << image(h.tris(k, 0)), image(h.tris(k, 2)), image(h.tris(k, 1));
+  for (Eigen::Index k = 0; k < k0; ++k)
+    m.tris.row(k0 + k) << image(h.tris(k, 0)), image(h.tris(k, 2)), image(h.tris(k, 1));
   m.tet_region = Eigen::VectorXi::Zero(2 * m0);
   m.region_names = h.region_names;
   m.tri_surface = Eigen::VectorXi::Zero(2 * k0);

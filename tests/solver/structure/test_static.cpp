@@ -212,8 +212,7 @@ TEST(StaticTube, ActivatedBandNarrowsOnlyThere) {
   Eigen::VectorXd lambda = Eigen::VectorXd::Ones(t.s.mesh.tets.rows());
   for (Eigen::Index e = 0; e < c.rows(); ++e)
     if (c(e, 2) > 0.025 && c(e, 2) < 0.035) lambda(e) = 0.7;
-  ElasticModel model(t.s.mesh.nodes, t.s.mesh.tets, t.s.fiber,
-                     element_materials(t.s, MaterialTable{}));
+  ElasticModel model(t.s.mesh.nodes, t.s.mesh.tets, t.s.fiber, element_materials(t.s, MaterialTable{}));
   model.set_fiber_rest_lengths(lambda);
   std::vector<char> fixed(static_cast<std::size_t>(3 * t.s.mesh.nodes.rows()), 0);
   for (int it = 0; it < t.nt; ++it)
@@ -225,9 +224,9 @@ TEST(StaticTube, ActivatedBandNarrowsOnlyThere) {
   opt.load_steps = 3;
   const StaticReport rep = solve_static(model, fixed, nullptr, x, opt);
   ASSERT_TRUE(rep.converged) << "residual " << rep.residual;
-  const double r_band = mean_inner_radius(t, x, t.nz / 2);   // z = 30 mm
-  const double r_near = mean_inner_radius(t, x, t.nz / 6);   // z = 10 mm
-  const double r_far = mean_inner_radius(t, x, 5 * t.nz / 6); // z = 50 mm
+  const double r_band = mean_inner_radius(t, x, t.nz / 2);     // z = 30 mm
+  const double r_near = mean_inner_radius(t, x, t.nz / 6);     // z = 10 mm
+  const double r_far = mean_inner_radius(t, x, 5 * t.nz / 6);  // z = 50 mm
   Eigen::VectorXd J, stretch;
   model.element_measures(x, J, stretch);
   double s_min = 1e9, s_max = 0, s_mean = 0;
