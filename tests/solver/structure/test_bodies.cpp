@@ -12,7 +12,8 @@
 #include <iterator>
 #include <sstream>
 
-#include "libgeom/io/vtu_io.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/diagnostics_columns.hpp"
 #include "libsolver/run/immersed_structure.hpp"
@@ -37,17 +38,35 @@ void write_tube(const std::string& name, double sign) {
   t.s.mesh.nodes.col(0).array() += kOffset;
   t.s.mesh.nodes.leftCols(2) *= sign;
   t.s.fiber.leftCols(2) *= sign;
-  geom::CellFields fields;
-  fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
-  fields.ints.emplace_back("activation_plane", t.s.activation_plane);
-  fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
-  geom::write_vtu((kDir / (name + ".vtu")).string(), t.s.mesh, fields);
-  char planes[1024];
-  std::snprintf(planes, sizeof planes, R"({"planes": [
-    {"index": 1, "origin": [%.17g, 0, 0.0015], "normal": [0, 0, 1], "major_axis": [%g, 0, 0], "minor_axis": [0, %g, 0], "semi_major": 0.005, "semi_minor": 0.005},
-    {"index": 4, "origin": [%.17g, 0, 0.0101], "normal": [0, 0, 1], "major_axis": [%g, 0, 0], "minor_axis": [0, %g, 0], "semi_major": 0.005, "semi_minor": 0.005}]})",
-                sign * kOffset, sign, sign, sign * kOffset, sign, sign);
-  std::ofstream(kDir / (name + "_planes.json")) << planes;
+  const Eigen::Index m = t.s.mesh.tets.rows();
+  fiber::write_fiber_mesh((kDir / (name + ".vtu")).string(),
+                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
+                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  // Section planes 1..4 normal to the tube's axis, turned with the tube; plane 4 lies in the band.
+  geom::PlanesFile planes;
+  planes.model = "stomach";
+  const int samples = 21;
+  planes.centerline.length = t.L;
+  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
+  planes.centerline.points = geom::Points3::Zero(samples, 3);
+  planes.centerline.points.col(0).setConstant(sign * kOffset);
+  planes.centerline.points.col(2) = planes.centerline.s;
+  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
+  planes.centerline.tangents.col(2).setOnes();
+  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
+  for (int k = 0; k < 4; ++k) {
+    geom::SectionPlane p;
+    p.index = k + 1;
+    p.name = "plane_" + std::to_string(k + 1);
+    p.origin = Eigen::Vector3d(sign * kOffset, 0, z[k]);
+    p.normal = Eigen::Vector3d::UnitZ();
+    p.major_axis = sign * Eigen::Vector3d::UnitX();
+    p.minor_axis = sign * Eigen::Vector3d::UnitY();
+    p.semi_major = p.semi_minor = t.A;
+    p.arc_length = z[k];
+    planes.planes.push_back(p);
+  }
+  geom::write_planes_file((kDir / (name + "_planes.json")).string(), planes);
 }
 
 Case two_tube_case() {
