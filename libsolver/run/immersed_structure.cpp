@@ -57,6 +57,10 @@ BodyStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid
                                           average_fluid_velocity, coupling_->interaction());
     outflow_volume_ += dt * outflow_rate_;
   }
+  // The step ran with the midpoint's rest lengths; the new state's are those at the new time,
+  // as a restart from it sets them: the next stable_dt, the energy column and the frame then
+  // see the same lambda whether or not the run was restarted here.
+  update_rest_lengths(fluid_.state().time);
   return {report.interaction_points, report.min_J};
 }
 

@@ -33,7 +33,8 @@ class ImmersedStructure final : public ImmersedBody {
   double stable_dt() const override;
   /// Rest lengths at t + dt/2, then the coupling's midpoint force.
   void spread_midpoint_force(double dt) override;
-  /// The coupling's move, element health, and the outflow through the cavity caps over the step.
+  /// The coupling's move, element health, the outflow through the cavity caps over the step,
+  /// then the rest lengths at the new time (what a restart from the new state sets).
   BodyStepReport move(double dt, const FaceField& average_fluid_velocity) override;
   Eigen::Index interaction_points() const override { return interaction_points_; }
   IBFETimes times() const override { return coupling_->times(); }
