@@ -39,11 +39,13 @@ $(PERI_DIR)/case.json: $(PERI_PRESET).case.json $(PERI_DIR)/fibers/stomach_fiber
 	$(BIN)/gisim check $(PERI_DIR)/case.input.json > $@.tmp && mv $@.tmp $@ && rm $(PERI_DIR)/case.input.json
 
 # run_summary.json appears only when the run finished, so an interrupted run re-enters here
-# and resumes; a checkpoint older than case.json belongs to other parameters and is dropped.
+# and resumes from the checkpoint set's manifest (written last, so its presence means a whole
+# set; gisim refuses a torn one); a checkpoint older than case.json belongs to other
+# parameters and is dropped.
 $(PERI_SIM)/run_summary.json: $(PERI_DIR)/case.json
-	@if [ -f $(PERI_SIM)/checkpoint.bin ] && [ $(PERI_SIM)/checkpoint.bin -nt $< ]; then \
-	  echo "peristalsis: resuming from $(PERI_SIM)/checkpoint.bin"; \
-	  $(TIMEIT) $(BIN)/gisim run $< --out $(PERI_SIM) --restart $(PERI_SIM)/checkpoint.bin; \
+	@if [ -f $(PERI_SIM)/checkpoint.json ] && [ $(PERI_SIM)/checkpoint.json -nt $< ]; then \
+	  echo "peristalsis: resuming from $(PERI_SIM)/checkpoint.json"; \
+	  $(TIMEIT) $(BIN)/gisim run $< --out $(PERI_SIM) --restart $(PERI_SIM)/checkpoint.json; \
 	else \
 	  rm -rf $(PERI_SIM); $(TIMEIT) $(BIN)/gisim run $< --out $(PERI_SIM); \
 	fi

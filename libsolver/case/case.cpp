@@ -248,6 +248,7 @@ Case parse_case(const json& j, const std::string& source) {
   JsonReader pr = root.object_or_empty("pressure");
   f.poisson_tolerance = pr.number("tolerance", f.poisson_tolerance, between(1e-14, 1e-2));
   f.poisson_max_iterations = int(pr.integer("max_iterations", f.poisson_max_iterations, 1, 100000));
+  f.poisson_max_residual_ratio = pr.number("max_residual_ratio", f.poisson_max_residual_ratio, between(1, 1e12));
   pr.finish();
 
   JsonReader out = root.object_or_empty("output");
@@ -313,7 +314,9 @@ json to_json(const Case& c) {
   j["time"] = {{"end", c.end_time}, {"cfl", f.cfl}, {"dt_max", f.dt_max}, {"max_steps", c.max_steps}};
   j["level_set"] = {{"reinit_interval", f.reinit_interval},
                     {"interface_half_width_cells", f.interface_half_width_cells}};
-  j["pressure"] = {{"tolerance", f.poisson_tolerance}, {"max_iterations", f.poisson_max_iterations}};
+  j["pressure"] = {{"tolerance", f.poisson_tolerance},
+                   {"max_iterations", f.poisson_max_iterations},
+                   {"max_residual_ratio", f.poisson_max_residual_ratio}};
   j["output"] = {{"interval", c.output.interval},
                  {"checkpoint_steps", c.output.checkpoint_steps},
                  {"checkpoint_seconds", c.output.checkpoint_seconds}};

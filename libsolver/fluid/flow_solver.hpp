@@ -48,7 +48,8 @@ struct FlowParameters {
   int reinit_interval = 10;                                ///< steps between reinitialisations (0: never)
   double poisson_tolerance = 1e-9;                         ///< relative residual
   int poisson_max_iterations = 200;
-  double max_velocity = 100;  ///< [m/s] runaway guard
+  double poisson_max_residual_ratio = 1e3;  ///< a run stops when a solve ends above this x poisson_tolerance
+  double max_velocity = 100;                ///< [m/s] runaway guard
 };
 
 /// Which bound set the time step.

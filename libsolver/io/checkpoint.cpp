@@ -1,11 +1,15 @@
 #include "libsolver/io/checkpoint.hpp"
 
+#include <cinttypes>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "libgeom/core/atomic_file.hpp"
+#include "libgeom/core/json_reader.hpp"
 
 namespace gisim::solver {
 
@@ -79,6 +83,132 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
   get(s.level_set);
   get(s.pressure_increment);
   if (!in) throw std::runtime_error(path + ": checkpoint is truncated");
+}
+
+namespace fs = std::filesystem;
+
+std::uint64_t fnv1a64_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 0x100000001b3ULL;
+    }
+  }
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
+  return h;
+}
+
+std::string checkpoint_part_file(long step, const std::string& name) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "%09ld", step);
+  return "checkpoint_" + std::string(stamp) + "_" + name + ".bin";
+}
+
+std::string CheckpointSet::part_path(const std::string& name) const {
+  for (const CheckpointPart& p : parts)
+    if (p.name == name) return (fs::path(manifest).parent_path() / p.file).string();
+  throw core::InputError(manifest + ": checkpoint set has no part '" + name + "': it belongs to another run");
+}
+
+namespace {
+
+std::string hex(std::uint64_t v) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016" PRIx64, v);
+  return text;
+}
+
+bool is_part_file(const std::string& name) {
+  return name.size() > 16 && name.compare(0, 11, "checkpoint_") == 0 && name.compare(name.size() - 4, 4, ".bin") == 0;
+}
+
+}  // namespace
+
+void commit_checkpoint_set(CheckpointSet& set) {
+  const fs::path folder = fs::path(set.manifest).parent_path();
+  nlohmann::json parts = nlohmann::json::array();
+  for (CheckpointPart& p : set.parts) {
+    const std::string path = (folder / p.file).string();
+    p.bytes = std::uint64_t(fs::file_size(path));
+    p.fnv1a64 = fnv1a64_file(path);
+    parts.push_back({{"name", p.name}, {"file", p.file}, {"bytes", p.bytes}, {"fnv1a64", hex(p.fnv1a64)}});
+  }
+  const nlohmann::json j = {{"format", "gisim-checkpoint"},
+                            {"version", CheckpointSet::kVersion},
+                            {"step", set.step},
+                            {"time_s", set.time},
+                            {"parts", parts}};
+  core::write_atomically(
+      set.manifest, [&](std::ostream& o) { o << j.dump(2) << "\n"; }, core::Durability::Fsync);
+  // Only now is the new set the checkpoint: the old one's parts may go.
+  for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
+    const std::string name = e.path().filename().string();
+    if (!is_part_file(name)) continue;
+    bool current = false;
+    for (const CheckpointPart& p : set.parts) current = current || p.file == name;
+    std::error_code ignored;
+    if (!current) fs::remove(e.path(), ignored);
+  }
+}
+
+CheckpointSet read_checkpoint_set(const std::string& restart) {
+  fs::path manifest(restart);
+  std::error_code ec;
+  if (fs::is_directory(manifest, ec))
+    manifest /= kCheckpointManifest;
+  else if (manifest.filename() == "checkpoint.bin")
+    manifest = manifest.parent_path() / kCheckpointManifest;
+  CheckpointSet set;
+  set.manifest = manifest.string();
+  const std::string& m = set.manifest;
+  if (!fs::exists(manifest, ec))
+    throw core::InputError(m + ": " +
+                           (ec ? ec.message()
+                               : std::string("no checkpoint manifest: --restart takes a run folder or its ") +
+                                     kCheckpointManifest + " (the run wrote no complete checkpoint)"));
+  const nlohmann::json j = core::load_json(m);
+  auto bad = [&](const std::string& what) { return core::InputError(m + ": " + what); };
+  if (!j.is_object() || j.value("format", std::string()) != "gisim-checkpoint")
+    throw bad("not a gisim checkpoint manifest (format \"gisim-checkpoint\")");
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != CheckpointSet::kVersion)
+    throw bad("field 'version' = " + (j.contains("version") ? j["version"].dump() : std::string("(missing)")) +
+              ": this gisim reads checkpoint version " + std::to_string(CheckpointSet::kVersion));
+  if (!j.contains("step") || !j["step"].is_number_integer() || j["step"].get<long>() < 0)
+    throw bad("field 'step': a step number >= 0 is required");
+  if (!j.contains("time_s") || !j["time_s"].is_number()) throw bad("field 'time_s': a time in seconds is required");
+  if (!j.contains("parts") || !j["parts"].is_array() || j["parts"].empty())
+    throw bad("field 'parts': a list of the set's part files is required");
+  set.step = j["step"].get<long>();
+  set.time = j["time_s"].get<double>();
+  for (const nlohmann::json& p : j["parts"]) {
+    const bool ok = p.is_object() && p.contains("name") && p["name"].is_string() && p.contains("file") &&
+                    p["file"].is_string() && p.contains("bytes") && p["bytes"].is_number_unsigned() &&
+                    p.contains("fnv1a64") && p["fnv1a64"].is_string();
+    if (!ok) throw bad("field 'parts' = " + p.dump() + ": each part needs name, file, bytes and fnv1a64");
+    CheckpointPart part{p["name"].get<std::string>(), p["file"].get<std::string>(), p["bytes"].get<std::uint64_t>(), 0};
+    if (part.file != checkpoint_part_file(set.step, part.name))
+      throw bad("part '" + part.name + "' is " + part.file + ", not the step " + std::to_string(set.step) + " file " +
+                checkpoint_part_file(set.step, part.name) + ": the set mixes steps");
+    part.fnv1a64 = std::strtoull(p["fnv1a64"].get<std::string>().c_str(), nullptr, 16);
+    const fs::path file = manifest.parent_path() / part.file;
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(file, ec);
+    if (ec) throw bad("part '" + part.name + "' (" + part.file + ") is missing: the checkpoint set is incomplete");
+    if (size != part.bytes)
+      throw bad("part '" + part.name + "' (" + part.file + ") has " + std::to_string(size) +
+                " bytes, the manifest says " + std::to_string(part.bytes) +
+                ": the checkpoint set is torn or corrupted");
+    if (fnv1a64_file(file.string()) != part.fnv1a64)
+      throw bad("part '" + part.name + "' (" + part.file + ") fails its checksum (FNV-1a 64 " + hex(part.fnv1a64) +
+                "): the checkpoint set is corrupted");
+    set.parts.push_back(part);
+  }
+  return set;
 }
 
 }  // namespace gisim::solver

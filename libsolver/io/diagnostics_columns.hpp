@@ -27,6 +27,7 @@ inline constexpr Name outside_centroid[3] = {
     {"outside_centroid_x_m", "m"}, {"outside_centroid_y_m", "m"}, {"outside_centroid_z_m", "m"}};
 inline constexpr Name poisson_iterations{"poisson_iterations", ""};
 inline constexpr Name poisson_residual{"poisson_relative_residual", "1"};
+inline constexpr Name poisson_converged{"poisson_converged", ""};  ///< 1: residual <= pressure.tolerance
 inline constexpr Name wall{"wall_s", "s"};
 
 // diagnostics.csv, an immersed structure's part.

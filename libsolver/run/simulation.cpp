@@ -37,11 +37,6 @@ void set_initial_state(const Case& c, FlowSolver& solver) {
   solver.initialise_pressure();
 }
 
-std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std::string& name) {
-  const fs::path p(fluid_checkpoint);
-  return (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
-}
-
 OutputSchedule::OutputSchedule(double interval, double start_time) : interval_(interval) { written(start_time); }
 
 bool OutputSchedule::due(double time, bool last) const {
@@ -88,6 +83,7 @@ void write_run_summary(const std::string& path, const RunSummary& s, const Grid&
                       {"structure_nodes", s.structure_nodes},
                       {"structure_elements", s.structure_elements},
                       {"poisson_iterations", s.poisson_iterations},
+                      {"failed_pressure_solves", s.failed_pressure_solves},
                       {"stopped_by_signal", s.stopped_by_signal},
                       {"seconds",
                        {{"advection", s.times.advection},
@@ -112,19 +108,33 @@ Simulation::Simulation(const Case& c, const RunOptions& options)
     : case_(c),
       options_(options),
       dir_(options.output_directory),
-      checkpoint_path_((fs::path(options.output_directory) / "checkpoint.bin").string()),
+      lock_(options.output_directory, "gisim run"),
       restart_(!options.restart_file.empty()),
       wall_start_(omp_get_wtime()),
       progress_("gisim", 0, options.quiet) {
-  fs::create_directories(dir_);
+  if (restart_) restart_set_ = read_checkpoint_set(options.restart_file);
   progress_.message(!restart_ ? "level set from the initial shape, hydrostatic pressure"
-                              : "state from " + options.restart_file);
+                              : "state from " + restart_set_.manifest);
   fluid_ = std::make_unique<FlowSolver>(c.flow);
   if (!restart_) {
     set_initial_state(c, *fluid_);
   } else {
-    read_checkpoint(options.restart_file, fluid_->grid(), fluid_->state());
+    const std::string part = restart_set_.part_path("fluid");
+    try {
+      read_checkpoint(part, fluid_->grid(), fluid_->state());
+    } catch (const std::runtime_error& e) {
+      throw CaseError(e.what());  // another case's checkpoint is bad input
+    }
+    const FlowState& s = fluid_->state();
+    if (s.step != restart_set_.step || s.time != restart_set_.time)
+      throw CaseError(part + ": holds step " + std::to_string(s.step) + ", the manifest " + restart_set_.manifest +
+                      " says step " + std::to_string(restart_set_.step) + ": the checkpoint set mixes steps");
     fluid_->apply_boundary_conditions();
+    std::error_code ec;
+    if (fs::equivalent(fs::path(restart_set_.manifest).parent_path(), dir_, ec)) {
+      summary_.last_checkpoint = restart_set_.manifest;
+      checkpoint_step_ = restart_set_.step;
+    }
   }
   if (c.structure) {
     progress_.message("structure from " + c.structure->mesh);
@@ -149,6 +159,7 @@ void Simulation::add_body(std::unique_ptr<ImmersedBody> body) {
   for (const auto& b : bodies_)
     if (b->name() == body->name())
       throw std::invalid_argument("Simulation: a second immersed body named " + body->name());
+  if (body->name() == "fluid") throw std::invalid_argument("Simulation: an immersed body may not be named fluid");
   summary_.structure_nodes += long(body->node_count());
   summary_.structure_elements += long(body->element_count());
   bodies_.push_back(std::move(body));
@@ -179,6 +190,10 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
   c.push_back(csv_column(col::poisson_iterations, [this](std::ostream& o) { o << row_.fluid.poisson.iterations; }));
   c.push_back(
       csv_column(col::poisson_residual, [this](std::ostream& o) { o << row_.fluid.poisson.relative_residual; }));
+  // Row 0 has no solve: it counts as converged.
+  c.push_back(csv_column(col::poisson_converged, [this](std::ostream& o) {
+    o << (initial_row_ || row_.fluid.poisson.relative_residual <= case_.flow.poisson_tolerance ? 1 : 0);
+  }));
   c.push_back(csv_column(col::wall, [this](std::ostream& o) { o << omp_get_wtime() - wall_start_; }));
   return c;
 }
@@ -186,8 +201,20 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
 void Simulation::start() {
   const long step = fluid_->state().step;
   const double time = fluid_->state().time;
-  if (restart_)
-    for (const auto& b : bodies_) b->read_checkpoint(body_checkpoint_path(options_.restart_file, b->name()));
+  if (restart_) {
+    if (restart_set_.parts.size() != bodies_.size() + 1)
+      throw CaseError(restart_set_.manifest + ": the set has " + std::to_string(restart_set_.parts.size()) +
+                      " parts, this case has the fluid and " + std::to_string(bodies_.size()) +
+                      " bodies: it belongs to another case");
+    for (const auto& b : bodies_) {
+      const std::string part = restart_set_.part_path(b->name());
+      try {
+        b->read_checkpoint(part);
+      } catch (const std::runtime_error& e) {
+        throw CaseError(e.what());
+      }
+    }
+  }
 
   // Diagnostics: the fluid's columns then every body's; then every body's own tables.
   std::vector<CsvColumn> columns = fluid_columns();
@@ -287,13 +314,7 @@ StepResult Simulation::advance() {
   row_ = r;
   write_diagnostics_row();
   summary_.output_seconds += omp_get_wtime() - io0;
-  if (r.fluid.poisson.iterations >= case_.flow.poisson_max_iterations) {
-    char text[160];
-    std::snprintf(text, sizeof text,
-                  "warning: step %ld: pressure solve stopped at pressure.max_iterations = %d (relative residual %.2e)",
-                  s.step, case_.flow.poisson_max_iterations, r.fluid.poisson.relative_residual);
-    progress_.message(text);
-  }
+  check_pressure_solve(r);
   const bool last = finished();
   if (schedule_->due(s.time, last)) {
     write_output();
@@ -305,6 +326,40 @@ StepResult Simulation::advance() {
     checkpoints_->written(now);
   }
   return r;
+}
+
+void Simulation::check_pressure_solve(const StepResult& r) {
+  const FlowParameters& f = case_.flow;
+  const double ratio = r.fluid.poisson.relative_residual / f.poisson_tolerance;
+  if (!(ratio > 1)) return;
+  const long step = fluid_->state().step;
+  ++summary_.failed_pressure_solves;
+  if (!(ratio <= f.poisson_max_residual_ratio)) {  // NaN stops too
+    for (auto& t : tables_) t->flush();
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "step %ld: the pressure solve ended at relative residual %.3e = %.3g x pressure.tolerance (%.3g) "
+                  "after %d iterations, above pressure.max_residual_ratio = %.3g; last checkpoint: %s",
+                  step, r.fluid.poisson.relative_residual, ratio, f.poisson_tolerance, r.fluid.poisson.iterations,
+                  f.poisson_max_residual_ratio,
+                  summary_.last_checkpoint.empty() ? "none" : summary_.last_checkpoint.c_str());
+    throw std::runtime_error(text);
+  }
+  // One line per failed solve would flood a long run: at most one every 10 wall seconds,
+  // counting the ones in between.
+  ++unwarned_failures_;
+  const double now = omp_get_wtime();
+  if (now - last_pressure_warning_ < 10) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "warning: step %ld: pressure solve not converged: relative residual %.3e = %.3g x pressure.tolerance "
+                "after %d iterations (pressure.max_iterations = %d); %ld such steps since the last warning",
+                step, r.fluid.poisson.relative_residual, ratio, r.fluid.poisson.iterations, f.poisson_max_iterations,
+                unwarned_failures_);
+  // A warning must reach the user even in a quiet run: the results may be wrong.
+  std::fprintf(stderr, "[gisim] %s\n", text);
+  last_pressure_warning_ = now;
+  unwarned_failures_ = 0;
 }
 
 void Simulation::write_output() {
@@ -369,11 +424,23 @@ void Simulation::write_output() {
 }
 
 void Simulation::write_checkpoint() {
+  // The set of this step is on disk already; rewriting its parts in place would tear it.
+  if (fluid_->state().step == checkpoint_step_) return;
   const double t0 = omp_get_wtime();
   for (auto& t : tables_) t->flush();
-  for (const auto& b : bodies_) b->write_checkpoint(body_checkpoint_path(checkpoint_path_, b->name()));
-  solver::write_checkpoint(checkpoint_path_, fluid_->grid(), fluid_->state());
-  summary_.last_checkpoint = checkpoint_path_;
+  CheckpointSet set;
+  set.manifest = (fs::path(dir_) / kCheckpointManifest).string();
+  set.step = fluid_->state().step;
+  set.time = fluid_->state().time;
+  for (const auto& b : bodies_) {
+    set.parts.push_back({b->name(), checkpoint_part_file(set.step, b->name())});
+    b->write_checkpoint((fs::path(dir_) / set.parts.back().file).string());
+  }
+  set.parts.push_back({"fluid", checkpoint_part_file(set.step, "fluid")});
+  solver::write_checkpoint((fs::path(dir_) / set.parts.back().file).string(), fluid_->grid(), fluid_->state());
+  commit_checkpoint_set(set);
+  summary_.last_checkpoint = set.manifest;
+  checkpoint_step_ = set.step;
   summary_.output_seconds += omp_get_wtime() - t0;
 }
 
@@ -385,7 +452,8 @@ RunSummary Simulation::run() {
       write_checkpoint();
       char text[256];
       std::snprintf(text, sizeof text, "stopped by signal %d at step %ld, t = %.6g s; checkpoint %s",
-                    summary_.stopped_by_signal, fluid_->state().step, fluid_->state().time, checkpoint_path_.c_str());
+                    summary_.stopped_by_signal, fluid_->state().step, fluid_->state().time,
+                    summary_.last_checkpoint.c_str());
       progress_.message(text);
       break;
     }

@@ -6,16 +6,20 @@
 //      force, the fluid steps once with the sum of its force sources, every body moves;
 //   3. a diagnostics writer (diagnostics.csv and the bodies' tables, declared columns);
 //   4. an output schedule (fields, surfaces, body frames, series, slices, mid-plane frames);
-//   5. a checkpoint policy (every N steps, every S wall seconds, at the end and on a signal).
+//   5. a checkpoint policy (every N steps, every S wall seconds, at the end and on a signal);
+//      a checkpoint is one set (io/checkpoint.hpp): every part, then the manifest.
+// The output folder is locked (core::OutputFolderLock) for the simulation's lifetime.
 // Progress goes through core::Progress; RunOptions::quiet silences it.
 #include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "libgeom/core/output_lock.hpp"
 #include "libgeom/core/progress.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/coupling/ibfe_coupling.hpp"
+#include "libsolver/io/checkpoint.hpp"
 #include "libsolver/io/csv_table.hpp"
 #include "libsolver/io/vtk_output.hpp"
 #include "libsolver/run/immersed_body.hpp"
@@ -23,10 +27,10 @@
 namespace gisim::solver {
 
 struct RunOptions {
-  std::string output_directory;                              ///< created if missing
-  std::string restart_file;                                  ///< empty: start from the initial condition
-  bool quiet = false;                                        ///< no progress on stderr
-  bool write_fields = true;                                  ///< .vti/.vtp/.pvd output (the benchmark turns it off)
+  std::string output_directory;  ///< created if missing
+  std::string restart_file;      ///< a run folder or its checkpoint.json (or checkpoint.bin); empty: initial condition
+  bool quiet = false;            ///< no progress on stderr
+  bool write_fields = true;      ///< .vti/.vtp/.pvd output (the benchmark turns it off)
   const volatile std::sig_atomic_t* stop_request = nullptr;  ///< non-zero: checkpoint and stop
 };
 
@@ -43,16 +47,14 @@ struct RunSummary {
   double output_seconds = 0;                         ///< fields, surfaces, CSV, checkpoints [s]
   long poisson_iterations = 0;                       ///< summed over the steps of this run
   int stopped_by_signal = 0;                         ///< the signal number, or 0
-  std::string last_checkpoint;                       ///< path of the newest checkpoint ("" if none)
+  std::string last_checkpoint;                       ///< the newest checkpoint's manifest ("" if none)
+  long failed_pressure_solves = 0;                   ///< steps whose solve ended above pressure.tolerance
 };
 
 /// Sets the initial state of `solver` from the case: level set sampled from the
 /// shape (reinitialised when reinitialisation is on), uniform initial velocity,
 /// pressure in balance with gravity.
 void set_initial_state(const Case& c, FlowSolver& solver);
-
-/// The checkpoint of body `name` that belongs to a fluid checkpoint: "<stem>_<name><ext>" beside it.
-std::string body_checkpoint_path(const std::string& fluid_checkpoint, const std::string& name);
 
 /// One step's outcome.
 struct StepResult {
@@ -90,9 +92,10 @@ class CheckpointPolicy {
 
 class Simulation {
  public:
-  /// Step 1 of the story: the output directory, the fluid (initial state, or the restart
-  /// file's state) and the case's structure as the first body. Throws CaseError when the
-  /// structure's files are unusable.
+  /// Step 1 of the story: the output directory (locked: CaseError naming the other run's PID
+  /// when another process writes into it), the fluid (initial state, or the restart set's) and
+  /// the case's structure as the first body. Throws CaseError when the structure's files are
+  /// unusable or the restart's checkpoint set is incomplete, corrupted or of another case.
   Simulation(const Case& c, const RunOptions& options);
   ~Simulation();
   Simulation(const Simulation&) = delete;  // the CSV getters hold this
@@ -102,7 +105,8 @@ class Simulation {
   const FlowSolver& fluid() const { return *fluid_; }
   /// Adds an immersed body built on fluid() (before start()). The first body's diagnostics
   /// columns and tables keep their plain names (what a one-body run writes); a later body's
-  /// are prefixed with "<name>_". Throws std::invalid_argument on a repeated name.
+  /// are prefixed with "<name>_". Throws std::invalid_argument on a repeated name or "fluid"
+  /// (the name of the fluid's checkpoint part).
   void add_body(std::unique_ptr<ImmersedBody> body);
   const std::vector<std::unique_ptr<ImmersedBody>>& bodies() const { return bodies_; }
   /// Adds a force on the fluid that belongs to no body (a tether field, surface tension),
@@ -116,9 +120,13 @@ class Simulation {
   /// back to the restart step), the first output.
   void start();
   bool finished() const;
-  /// One step (story step 2), then its diagnostics row, output and checkpoint when due.
+  /// One step (story step 2), then its diagnostics row, output and checkpoint when due. A
+  /// pressure solve that ends above pressure.tolerance is warned about (rate-limited); one
+  /// above pressure.max_residual_ratio x tolerance stops the run (std::runtime_error naming
+  /// the step, the residual and the last checkpoint).
   StepResult advance();
-  /// Bodies first, then the fluid: a fluid checkpoint on disk always has its bodies' partners.
+  /// Every body's part and the fluid's under this step's names, then the manifest: the set on
+  /// disk is always the previous whole one or this whole one.
   void write_checkpoint();
   /// The final checkpoint (unless stopped by a signal) and run_summary.json (only a finished
   /// run gets one: its presence tells a pipeline the run is complete).
@@ -130,9 +138,13 @@ class Simulation {
   void write_output();
   std::vector<CsvColumn> fluid_columns();
 
+  void check_pressure_solve(const StepResult& r);
+
   Case case_;
   RunOptions options_;
-  std::string dir_, checkpoint_path_;
+  std::string dir_;
+  core::OutputFolderLock lock_;
+  CheckpointSet restart_set_;
   bool restart_ = false;
   double wall_start_ = 0;
   core::Progress progress_;
@@ -153,6 +165,9 @@ class Simulation {
   geom::Points3 outline_positions_;  ///< several bodies' mid-plane outline
   std::vector<StructureFace> outline_faces_;
   double fluid_seconds_ = 0, t_start_ = 0;
+  double last_pressure_warning_ = -1e300;  ///< wall time of the last warning line
+  long unwarned_failures_ = 0;             ///< failed solves since that line
+  long checkpoint_step_ = -1;              ///< step of the set in the output folder (-1: none)
   RunSummary summary_;
 };
 
@@ -163,7 +178,8 @@ class Simulation {
 /// diagnostics.csv (row 0 is the initial state), fields_*.vti + fields.pvd, surface_*.vtp +
 /// surface.pvd (two-phase cases), structure_*.vtu + structure.pvd, run.pvd (all series as
 /// parts of one time index), sections.csv, midplane_*.dat + midplane_frames.csv when asked,
-/// checkpoint.bin (+ checkpoint_structure.bin) and run_summary.json at the end.
+/// checkpoint.json with its parts checkpoint_<step>_fluid.bin (+ _structure.bin) and
+/// run_summary.json at the end.
 RunSummary run_case(const Case& c, const RunOptions& options);
 
 }  // namespace gisim::solver

@@ -210,10 +210,10 @@ TEST(BlowUp, RunawayVelocityStopsAndNamesLastCheckpoint) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("exceeds limits.max_velocity = 0.01 m/s"), std::string::npos) << m;
-    EXPECT_NE(m.find("last checkpoint: " + (dir / "checkpoint.bin").string()), std::string::npos) << m;
+    EXPECT_NE(m.find("last checkpoint: " + (dir / "checkpoint.json").string()), std::string::npos) << m;
   }
   FlowState s;
-  read_checkpoint((dir / "checkpoint.bin").string(), c.flow.grid, s);
+  read_checkpoint(read_checkpoint_set(dir.string()).part_path("fluid"), c.flow.grid, s);
   EXPECT_GE(s.step, 1);
   fs::remove_all(dir);
 }
@@ -249,7 +249,10 @@ TEST(Restart, CliRestartMatchesUninterruptedRun) {
   ASSERT_EQ(shell(kGisim + " run " + full_path + " --quiet --threads 1 --out " + (dir / "b").string() + " --restart " +
                   (dir / "b" / "checkpoint.bin").string()),
             0);
-  EXPECT_EQ(file_bytes(dir / "a" / "checkpoint.bin"), file_bytes(dir / "b" / "checkpoint.bin"));
+  // The manifests name the same step, time and part checksums; the parts are equal too.
+  EXPECT_EQ(file_bytes(dir / "a" / "checkpoint.json"), file_bytes(dir / "b" / "checkpoint.json"));
+  EXPECT_EQ(file_bytes(read_checkpoint_set((dir / "a").string()).part_path("fluid")),
+            file_bytes(read_checkpoint_set((dir / "b").string()).part_path("fluid")));
   // Same diagnostics rows apart from the wall-clock column.
   auto rows = [](const fs::path& p) {
     std::ifstream in(p);
@@ -275,7 +278,7 @@ TEST(Signals, SigtermWritesCheckpointAndExitsCleanly) {
   EXPECT_EQ(shell("bash -c '" + script + "'"), 128 + SIGTERM);
   Case c = parse_case(j, "long.json");
   FlowState s;
-  read_checkpoint(out + "/checkpoint.bin", c.flow.grid, s);
+  read_checkpoint(read_checkpoint_set(out).part_path("fluid"), c.flow.grid, s);
   EXPECT_GE(s.step, 3);
   fs::remove_all(dir);
 }

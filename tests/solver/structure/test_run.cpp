@@ -150,7 +150,7 @@ TEST(StructureRun, ActivatedTubeRunsWritesEverythingAndRestartsBitForBit) {
   EXPECT_LT(std::abs(dV + out), 0.02 * std::abs(dV));
 
   for (const char* f : {"structure.pvd", "fields.pvd", "run.pvd", "midplane_frames.csv", "run_summary.json",
-                        "checkpoint.bin", "checkpoint_structure.bin", "structure_000000.vtu"})
+                        "checkpoint.json", "structure_000000.vtu"})
     EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
   EXPECT_NE(bytes(kDir / "whole" / "run.pvd").find("part=\"1\" file=\"structure_"), std::string::npos);
   EXPECT_FALSE(fs::exists(kDir / "whole" / "surface.pvd"));  // one fluid: no interface to draw
@@ -161,10 +161,12 @@ TEST(StructureRun, ActivatedTubeRunsWritesEverythingAndRestartsBitForBit) {
   RunOptions split = whole;
   split.output_directory = (kDir / "split").string();
   run_case(first_part, split);
-  split.restart_file = (kDir / "split" / "checkpoint.bin").string();
+  split.restart_file = (kDir / "split").string();
   run_case(c, split);
-  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint.bin"), bytes(kDir / "split" / "checkpoint.bin"));
-  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint_structure.bin"), bytes(kDir / "split" / "checkpoint_structure.bin"));
+  const CheckpointSet ends = read_checkpoint_set((kDir / "whole").string());
+  ASSERT_EQ(ends.parts.size(), 2u);
+  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint.json"), bytes(kDir / "split" / "checkpoint.json"));
+  for (const CheckpointPart& p : ends.parts) EXPECT_EQ(bytes(kDir / "whole" / p.file), bytes(kDir / "split" / p.file));
   std::vector<std::string> h2;
   const auto diag2 = read_csv(kDir / "split" / "diagnostics.csv", h2);
   ASSERT_EQ(diag2.size(), diag.size());
