@@ -1,11 +1,12 @@
 // gisim: run or check a two-fluid incompressible flow case (see libsolver/).
 //
-//   gisim run CASE.json [--out DIR] [--restart FILE] [--threads N] [--quiet]
+//   gisim run CASE.json [--out DIR] [--restart RUN_DIR|checkpoint.json] [--threads N] [--quiet]
 //   gisim check CASE.json
 //   gisim report RUN_DIR --activation SCHEDULE.json [--out DIR]
 //
-// Exit codes: 0 done, 1 bad input, 2 the run failed (blow-up, I/O), 128+signal when
-// stopped by SIGINT/SIGTERM after writing a checkpoint.
+// Exit codes: 0 done, 1 bad input (a bad path, an unusable or torn checkpoint set, an output
+// folder another run holds), 2 the run failed (blow-up, a pressure solve far above its
+// tolerance, I/O), 128+signal when stopped by SIGINT/SIGTERM after writing a checkpoint.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 #include <sys/resource.h>
@@ -33,9 +34,30 @@ double peak_rss_bytes() {
   return double(usage.ru_maxrss) * 1024.0;
 }
 
+int gisim_main(int argc, char** argv);
+
 }  // namespace
 
+// Every error ends as one line and an exit code, never as an abort: a path the file system
+// refuses (too long, a symlink loop) anywhere in the inputs is bad input.
 int main(int argc, char** argv) {
+  try {
+    return gisim_main(argc, argv);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return 1;
+  } catch (const gisim::core::InputError& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+namespace {
+
+int gisim_main(int argc, char** argv) {
   // 0. OpenMP threads that spin while waiting for a descheduled partner made 2 threads
   // 3.5-6x slower than 1 on a shared 2-core machine under load; passive waiting costs
   // ~3% when idle. The OpenMP runtime reads the policy before main, hence the re-exec.
@@ -53,7 +75,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run a case");
   run->add_option("case", case_path, "case file (JSON)")->required();
   run->add_option("--out", out_dir, "output directory (default: <case file name>_out in the working directory)");
-  run->add_option("--restart", restart, "continue from this checkpoint file");
+  run->add_option("--restart", restart,
+                  "continue from this run folder's checkpoint (the folder, its checkpoint.json or checkpoint.bin)");
   run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "no progress or start-up echo on stderr");
@@ -73,7 +96,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "gisim: error: %s (gisim --help lists the options)\n", e.what());
+    return 1;
   }
 
   if (report->parsed()) {
@@ -97,7 +122,7 @@ int main(int argc, char** argv) {
   gisim::solver::Case c;
   try {
     c = gisim::solver::load_case(case_path);
-  } catch (const gisim::solver::CaseError& e) {
+  } catch (const std::exception& e) {  // CaseError, or a path the file system refuses
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 1;
   }
@@ -105,9 +130,14 @@ int main(int argc, char** argv) {
     std::cout << gisim::solver::to_json(c).dump(2) << std::endl;
     return 0;
   }
-  if (!restart.empty() && !std::filesystem::exists(restart)) {
-    std::fprintf(stderr, "gisim: error: --restart %s: no such file\n", restart.c_str());
-    return 1;
+  // A torn or missing checkpoint set is refused before anything is written.
+  if (!restart.empty()) {
+    try {
+      gisim::solver::read_checkpoint_set(restart);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gisim: error: --restart %s\n", e.what());
+      return 1;
+    }
   }
   if (threads > 0) omp_set_num_threads(threads);
   if (out_dir.empty()) out_dir = std::filesystem::path(case_path).stem().string() + "_out";
@@ -136,6 +166,9 @@ int main(int argc, char** argv) {
   } catch (const gisim::solver::CaseError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gisim: run failed: %s\n", e.what());
     return 2;
@@ -158,3 +191,5 @@ int main(int argc, char** argv) {
   if (s.stopped_by_signal) return 128 + s.stopped_by_signal;
   return 0;
 }
+
+}  // namespace
