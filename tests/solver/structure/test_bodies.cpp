@@ -12,7 +12,8 @@
 #include <iterator>
 #include <sstream>
 
-#include "libgeom/io/vtu_io.hpp"
+#include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/diagnostics_columns.hpp"
 #include "libsolver/run/immersed_structure.hpp"
@@ -37,17 +38,35 @@ void write_tube(const std::string& name, double sign) {
   t.s.mesh.nodes.col(0).array() += kOffset;
   t.s.mesh.nodes.leftCols(2) *= sign;
   t.s.fiber.leftCols(2) *= sign;
-  geom::CellFields fields;
-  fields.ints.emplace_back("fiber_kind", t.s.fiber_kind);
-  fields.ints.emplace_back("activation_plane", t.s.activation_plane);
-  fields.reals.emplace_back("fiber", Eigen::MatrixXd(t.s.fiber));
-  geom::write_vtu((kDir / (name + ".vtu")).string(), t.s.mesh, fields);
-  char planes[1024];
-  std::snprintf(planes, sizeof planes, R"({"planes": [
-    {"index": 1, "origin": [%.17g, 0, 0.0015], "normal": [0, 0, 1], "major_axis": [%g, 0, 0], "minor_axis": [0, %g, 0], "semi_major": 0.005, "semi_minor": 0.005},
-    {"index": 4, "origin": [%.17g, 0, 0.0101], "normal": [0, 0, 1], "major_axis": [%g, 0, 0], "minor_axis": [0, %g, 0], "semi_major": 0.005, "semi_minor": 0.005}]})",
-                sign * kOffset, sign, sign, sign * kOffset, sign, sign);
-  std::ofstream(kDir / (name + "_planes.json")) << planes;
+  const Eigen::Index m = t.s.mesh.tets.rows();
+  fiber::write_fiber_mesh((kDir / (name + ".vtu")).string(),
+                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
+                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  // Section planes 1..4 normal to the tube's axis; plane 4 lies in the band, plane 1 5.5 mm away.
+  geom::PlanesFile planes;
+  planes.model = "stomach";
+  const int samples = 21;
+  planes.centerline.length = t.L;
+  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
+  planes.centerline.points = geom::Points3::Zero(samples, 3);
+  planes.centerline.points.col(0).setConstant(sign * kOffset);
+  planes.centerline.points.col(2) = planes.centerline.s;
+  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
+  planes.centerline.tangents.col(2).setOnes();
+  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
+  for (int k = 0; k < 4; ++k) {
+    geom::SectionPlane p;
+    p.index = k + 1;
+    p.name = "plane_" + std::to_string(k + 1);
+    p.origin = Eigen::Vector3d(sign * kOffset, 0, z[k]);
+    p.normal = Eigen::Vector3d::UnitZ();
+    p.major_axis = Eigen::Vector3d(sign, 0, 0);
+    p.minor_axis = Eigen::Vector3d(0, sign, 0);
+    p.semi_major = p.semi_minor = 0.005;
+    p.arc_length = z[k];
+    planes.planes.push_back(p);
+  }
+  geom::write_planes_file((kDir / (name + "_planes.json")).string(), planes);
 }
 
 Case two_tube_case() {
@@ -170,7 +189,7 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
   for (std::size_t r = 0; r < va.size(); ++r) EXPECT_NEAR(va[r], vb[r], 1e-9 * va[0]) << "row " << r;
 
   for (const char* f : {"structure.pvd", "tube_b.pvd", "structure_000000.vtu", "tube_b_000000.vtu", "run.pvd",
-                        "checkpoint.bin", "checkpoint_structure.bin", "checkpoint_tube_b.bin", "run_summary.json"})
+                        "checkpoint.json", "run_summary.json"})
     EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
   // The mid-plane frame outlines both tubes: wall cuts on both sides of x = 0.
   {
@@ -199,13 +218,16 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
     a.add_body(second_tube(first_part, a.fluid()));
     a.run();
   }
-  split.restart_file = (kDir / "split" / "checkpoint.bin").string();
+  split.restart_file = (kDir / "split" / "checkpoint.json").string();
   {
     Simulation b(c, split);
     b.add_body(second_tube(c, b.fluid()));
     b.run();
   }
-  for (const char* f : {"checkpoint.bin", "checkpoint_structure.bin", "checkpoint_tube_b.bin"})
-    EXPECT_EQ(bytes(kDir / "whole" / f), bytes(kDir / "split" / f)) << f;
+  const CheckpointSet ends = read_checkpoint_set((kDir / "whole").string());
+  ASSERT_EQ(ends.parts.size(), 3u);  // structure, tube_b, fluid
+  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint.json"), bytes(kDir / "split" / "checkpoint.json"));
+  for (const CheckpointPart& p : ends.parts)
+    EXPECT_EQ(bytes(kDir / "whole" / p.file), bytes(kDir / "split" / p.file)) << p.file;
   EXPECT_EQ(read_csv(kDir / "split" / "diagnostics.csv").rows.size(), diag.rows.size());
 }
