@@ -191,6 +191,8 @@ CheckpointSet read_checkpoint_set(const std::string& restart) {
                     p.contains("fnv1a64") && p["fnv1a64"].is_string();
     if (!ok) throw bad("field 'parts' = " + p.dump() + ": each part needs name, file, bytes and fnv1a64");
     CheckpointPart part{p["name"].get<std::string>(), p["file"].get<std::string>(), p["bytes"].get<std::uint64_t>(), 0};
+    if (part.name.empty() || part.name.find_first_of("/\\") != std::string::npos)
+      throw bad("field 'parts' = " + p.dump() + ": a part's name is a plain name, no folder");
     if (part.file != checkpoint_part_file(set.step, part.name))
       throw bad("part '" + part.name + "' is " + part.file + ", not the step " + std::to_string(set.step) + " file " +
                 checkpoint_part_file(set.step, part.name) + ": the set mixes steps");

@@ -357,7 +357,10 @@ void Simulation::check_pressure_solve(const StepResult& r) {
                 step, r.fluid.poisson.relative_residual, ratio, r.fluid.poisson.iterations, f.poisson_max_iterations,
                 unwarned_failures_);
   // A warning must reach the user even in a quiet run: the results may be wrong.
-  std::fprintf(stderr, "[gisim] %s\n", text);
+  if (progress_.quiet())
+    std::fprintf(stderr, "gisim: %s\n", text);
+  else
+    progress_.message(text);  // ends an open progress line first
   last_pressure_warning_ = now;
   unwarned_failures_ = 0;
 }

@@ -2,12 +2,15 @@
 // folder (a second one, another process or another lock, is refused naming the holder's
 // PID), pressure solves that end above their tolerance are marked in diagnostics.csv, warned
 // about, and stop the run far above it, and bad paths anywhere (over-long, symlink loops, a
-// folder as the case file) end in one line and exit 1, never an abort.
+// folder as the case file) end in one line and exit 1, never an abort. A process killed with
+// SIGKILL resumes from its last whole checkpoint set and ends byte for byte where an
+// uninterrupted run ends.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -175,5 +178,34 @@ TEST(BadPaths, EndInOneLineAndExitOne) {
     EXPECT_NE(output.find("gisim"), std::string::npos) << command << "\n" << output;
     EXPECT_EQ(output.find("terminate"), std::string::npos) << command << "\n" << output;
   }
+  fs::remove_all(dir);
+}
+
+TEST(Sigkill, KilledProcessResumesFromItsLastWholeSetByteForByte) {
+  const fs::path dir = scratch("sigkill");
+  json j = small_case();
+  j["time"]["max_steps"] = 40;
+  j["output"]["checkpoint_steps"] = 3;
+  const std::string case_path = write_json(dir, "case.json", j);
+  const std::string run = kGisim + " run " + case_path + " --quiet --no-fields --threads 1 --out ";
+  std::string output;
+  ASSERT_EQ(shell(run + (dir / "whole").string(), &output), 0) << output;
+  // SIGKILL once a set exists: no handler runs, whatever the process was writing is cut off.
+  const std::string killed = (dir / "killed").string();
+  const std::string script = run + killed + " & pid=$!; for i in $(seq 1 500); do [ -f " + killed +
+                             "/checkpoint.json ] && break; sleep 0.01; done; kill -KILL $pid; wait $pid";
+  EXPECT_EQ(shell("bash -c '" + script + "'", &output), 128 + SIGKILL) << output;
+  ASSERT_FALSE(fs::exists(dir / "killed" / "run_summary.json")) << "the run ended before the kill";
+  ASSERT_EQ(shell(run + killed + " --restart " + killed, &output), 0) << output;
+  EXPECT_EQ(shell("cmp " + (dir / "whole" / "checkpoint.json").string() + " " + killed + "/checkpoint.json", &output),
+            0)
+      << output;
+  auto rows = [](const fs::path& p) {  // the wall-clock column is the last of a fluid-only run
+    std::ifstream in(p);
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);) out.push_back(line.substr(0, line.rfind(',')));
+    return out;
+  };
+  EXPECT_EQ(rows(dir / "whole" / "diagnostics.csv"), rows(dir / "killed" / "diagnostics.csv"));
   fs::remove_all(dir);
 }
