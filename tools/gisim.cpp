@@ -166,10 +166,7 @@ int gisim_main(int argc, char** argv) {
   } catch (const gisim::solver::CaseError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 1;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "gisim: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a file system error here is I/O of the run (disk full)
     std::fprintf(stderr, "gisim: run failed: %s\n", e.what());
     return 2;
   }
