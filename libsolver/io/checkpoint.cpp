@@ -170,7 +170,8 @@ CheckpointSet read_checkpoint_set(const std::string& restart) {
     throw core::InputError(m + ": " +
                            (ec ? ec.message()
                                : std::string("no checkpoint manifest: --restart takes a run folder or its ") +
-                                     kCheckpointManifest + " (the run wrote no complete checkpoint)"));
+                                     kCheckpointManifest +
+                                     " (the run wrote no complete checkpoint, or is older than checkpoint sets)"));
   const nlohmann::json j = core::load_json(m);
   auto bad = [&](const std::string& what) { return core::InputError(m + ": " + what); };
   if (!j.is_object() || j.value("format", std::string()) != "gisim-checkpoint")
