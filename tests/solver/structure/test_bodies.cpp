@@ -42,7 +42,7 @@ void write_tube(const std::string& name, double sign) {
   fiber::write_fiber_mesh((kDir / (name + ".vtu")).string(),
                           fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
                                            Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
-  // Section planes 1..4 normal to the tube's axis, turned with the tube; plane 4 lies in the band.
+  // Section planes 1..4 normal to the tube's axis; plane 4 lies in the band, plane 1 5.5 mm away.
   geom::PlanesFile planes;
   planes.model = "stomach";
   const int samples = 21;
@@ -60,9 +60,9 @@ void write_tube(const std::string& name, double sign) {
     p.name = "plane_" + std::to_string(k + 1);
     p.origin = Eigen::Vector3d(sign * kOffset, 0, z[k]);
     p.normal = Eigen::Vector3d::UnitZ();
-    p.major_axis = sign * Eigen::Vector3d::UnitX();
-    p.minor_axis = sign * Eigen::Vector3d::UnitY();
-    p.semi_major = p.semi_minor = t.A;
+    p.major_axis = Eigen::Vector3d(sign, 0, 0);
+    p.minor_axis = Eigen::Vector3d(0, sign, 0);
+    p.semi_major = p.semi_minor = 0.005;
     p.arc_length = z[k];
     planes.planes.push_back(p);
   }
@@ -189,7 +189,7 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
   for (std::size_t r = 0; r < va.size(); ++r) EXPECT_NEAR(va[r], vb[r], 1e-9 * va[0]) << "row " << r;
 
   for (const char* f : {"structure.pvd", "tube_b.pvd", "structure_000000.vtu", "tube_b_000000.vtu", "run.pvd",
-                        "checkpoint.bin", "checkpoint_structure.bin", "checkpoint_tube_b.bin", "run_summary.json"})
+                        "checkpoint.json", "run_summary.json"})
     EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
   // The mid-plane frame outlines both tubes: wall cuts on both sides of x = 0.
   {
@@ -218,13 +218,16 @@ TEST(TwoBodies, HalfTurnSymmetricPairNarrowsBalancesAndRestartsBitForBit) {
     a.add_body(second_tube(first_part, a.fluid()));
     a.run();
   }
-  split.restart_file = (kDir / "split" / "checkpoint.bin").string();
+  split.restart_file = (kDir / "split" / "checkpoint.json").string();
   {
     Simulation b(c, split);
     b.add_body(second_tube(c, b.fluid()));
     b.run();
   }
-  for (const char* f : {"checkpoint.bin", "checkpoint_structure.bin", "checkpoint_tube_b.bin"})
-    EXPECT_EQ(bytes(kDir / "whole" / f), bytes(kDir / "split" / f)) << f;
+  const CheckpointSet ends = read_checkpoint_set((kDir / "whole").string());
+  ASSERT_EQ(ends.parts.size(), 3u);  // structure, tube_b, fluid
+  EXPECT_EQ(bytes(kDir / "whole" / "checkpoint.json"), bytes(kDir / "split" / "checkpoint.json"));
+  for (const CheckpointPart& p : ends.parts)
+    EXPECT_EQ(bytes(kDir / "whole" / p.file), bytes(kDir / "split" / p.file)) << p.file;
   EXPECT_EQ(read_csv(kDir / "split" / "diagnostics.csv").rows.size(), diag.rows.size());
 }
