@@ -26,7 +26,7 @@ nlohmann::json stats_json(const AngleStats& s) {
 void write_polydata(const std::string& path, vtkPolyData* data) {
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(data);
-  geom::write_vtk_xml_atomically(writer, path);
+  geom::write_vtk_xml_atomically(writer, path, geom::VtkCompression::ZLib);
 }
 
 }  // namespace

@@ -9,12 +9,34 @@
 
 namespace gisim::geom {
 
-void write_vtk_xml_atomically(vtkXMLWriter* writer, const std::string& path) {
+std::string to_string(VtkCompression compression) {
+  switch (compression) {
+    case VtkCompression::ZLib:
+      return "zlib";
+    case VtkCompression::LZ4:
+      return "lz4";
+    case VtkCompression::None:
+      return "none";
+  }
+  return "zlib";
+}
+
+void write_vtk_xml_atomically(vtkXMLWriter* writer, const std::string& path, VtkCompression compression) {
   core::write_file_atomically(path, [&](const std::string& temporary) {
     writer->SetFileName(temporary.c_str());
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();
-    writer->SetCompressorTypeToLZ4();  // zlib dominated output time on large grids and meshes
+    switch (compression) {
+      case VtkCompression::ZLib:
+        writer->SetCompressorTypeToZLib();
+        break;
+      case VtkCompression::LZ4:
+        writer->SetCompressorTypeToLZ4();
+        break;
+      case VtkCompression::None:
+        writer->SetCompressorTypeToNone();
+        break;
+    }
     // VTK 9.1's Write() returns 1 even when the disk filled up; only the error code says so.
     const int ok = writer->Write();
     const unsigned long error = writer->GetErrorCode();

@@ -79,7 +79,8 @@ void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& f
 
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  write_vtk_xml_atomically(writer, path);
+  // Meshes are small: zlib, which every VTK reader opens (meshio too), costs little here.
+  write_vtk_xml_atomically(writer, path, VtkCompression::ZLib);
 }
 
 TetMesh read_vtu(const std::string& path, CellFields& fields) {

@@ -255,6 +255,11 @@ Case parse_case(const json& j, const std::string& source) {
   c.output.interval = out.number("interval", c.output.interval, between(0, 1e9, "s"));
   c.output.checkpoint_steps = out.integer("checkpoint_steps", c.output.checkpoint_steps, 0, 1000000000L);
   c.output.checkpoint_seconds = out.number("checkpoint_seconds", c.output.checkpoint_seconds, between(0, 1e9, "s"));
+  const std::string compression =
+      out.choice("vtk_compression", geom::to_string(c.output.vtk_compression), {"lz4", "zlib", "none"});
+  c.output.vtk_compression = compression == "zlib"  ? geom::VtkCompression::ZLib
+                             : compression == "lz4" ? geom::VtkCompression::LZ4
+                                                    : geom::VtkCompression::None;
   const char* axes[3] = {"x", "y", "z"};
   if (out.has("png_slice")) {
     JsonReader png = out.object("png_slice");
@@ -319,7 +324,8 @@ json to_json(const Case& c) {
                    {"max_residual_ratio", f.poisson_max_residual_ratio}};
   j["output"] = {{"interval", c.output.interval},
                  {"checkpoint_steps", c.output.checkpoint_steps},
-                 {"checkpoint_seconds", c.output.checkpoint_seconds}};
+                 {"checkpoint_seconds", c.output.checkpoint_seconds},
+                 {"vtk_compression", geom::to_string(c.output.vtk_compression)}};
   if (c.output.png_slice) {
     const char* fields[4] = {"density", "speed", "pressure", "level_set"};
     j["output"]["png_slice"] = {{"axis", std::string(1, char('x' + c.output.png_axis))},

@@ -32,6 +32,9 @@ struct OutputSettings {
   bool midplane = false;         ///< also write a gnuplot-ready mid-plane frame (io/midplane_frame.hpp)
   int midplane_axis = 1;         ///< its normal: 0 x, 1 y, 2 z
   double midplane_position = 0;  ///< [m]
+  /// .vti/.vtp/.vtu compression: LZ4 writes large grids ~8x faster; zlib opens in every VTK
+  /// reader (meshio and the Python ecosystem too).
+  geom::VtkCompression vtk_compression = geom::VtkCompression::LZ4;
 };
 
 /// The immersed elastic structure (IBFE) of a case; paths are resolved against the case

@@ -34,7 +34,7 @@ vtkNew<vtkDoubleArray> cell_array(const char* name, int components, long count) 
 
 }  // namespace
 
-void write_fields_vti(const std::string& path, const FlowSolver& solver) {
+void write_fields_vti(const std::string& path, const FlowSolver& solver, geom::VtkCompression compression) {
   const Grid& g = solver.grid();
   const FlowState& s = solver.state();
   const long n = g.cell_count();
@@ -83,10 +83,11 @@ void write_fields_vti(const std::string& path, const FlowSolver& solver) {
   image->GetFieldData()->AddArray(time);
   vtkNew<vtkXMLImageDataWriter> writer;
   writer->SetInputData(image);
-  geom::write_vtk_xml_atomically(writer, path);
+  geom::write_vtk_xml_atomically(writer, path, compression);
 }
 
-long write_zero_level_set_vtp(const std::string& path, const Grid& g, const Field& phi) {
+long write_zero_level_set_vtp(const std::string& path, const Grid& g, const Field& phi,
+                              geom::VtkCompression compression) {
   vtkNew<vtkImageData> image;
   image->SetDimensions(g.n[0], g.n[1], g.n[2]);
   image->SetOrigin(g.lower[0] + 0.5 * g.h, g.lower[1] + 0.5 * g.h, g.lower[2] + 0.5 * g.h);
@@ -104,7 +105,7 @@ long write_zero_level_set_vtp(const std::string& path, const Grid& g, const Fiel
   contour->Update();
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputConnection(contour->GetOutputPort());
-  geom::write_vtk_xml_atomically(writer, path);
+  geom::write_vtk_xml_atomically(writer, path, compression);
   return contour->GetOutput()->GetNumberOfCells();
 }
 

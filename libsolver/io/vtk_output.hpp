@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "libgeom/io/vtk_xml_file.hpp"
 #include "libsolver/fluid/flow_solver.hpp"
 
 namespace gisim::solver {
@@ -12,11 +13,12 @@ namespace gisim::solver {
 /// Writes the cell-centred fields of the solver's current state to `path` (.vti):
 /// velocity [m/s] (face values averaged to cells), pressure [Pa], density [kg/m^3],
 /// viscosity [Pa s], level_set [m], vorticity_magnitude [1/s].
-void write_fields_vti(const std::string& path, const FlowSolver& solver);
+void write_fields_vti(const std::string& path, const FlowSolver& solver, geom::VtkCompression compression);
 
 /// Writes the zero contour of the cell-centred level set phi [m] (flying edges) to
 /// `path` (.vtp). Returns the number of triangles.
-long write_zero_level_set_vtp(const std::string& path, const Grid& grid, const Field& phi);
+long write_zero_level_set_vtp(const std::string& path, const Grid& grid, const Field& phi,
+                              geom::VtkCompression compression);
 
 /// Which cell field a PNG slice shows.
 enum class SliceField { Density, Speed, Pressure, LevelSet };

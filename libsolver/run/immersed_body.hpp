@@ -64,7 +64,7 @@ class ImmersedBody {
   virtual std::vector<BodyTable> tables() = 0;
 
   /// Output frame (.vtu) at the current state.
-  virtual void write_frame(const std::string& path) = 0;
+  virtual void write_frame(const std::string& path, geom::VtkCompression compression) = 0;
   /// Current positions [m] and boundary faces, for mid-plane frames.
   virtual const geom::Points3& positions() const = 0;
   virtual const std::vector<StructureFace>& boundary() const = 0;

@@ -108,7 +108,7 @@ std::vector<BodyTable> ImmersedStructure::tables() {
   return {t};
 }
 
-void ImmersedStructure::write_frame(const std::string& path) {
+void ImmersedStructure::write_frame(const std::string& path, geom::VtkCompression compression) {
   model_->element_measures(coupling_->positions(), J_, stretch_);
   StructureFrame frame;
   frame.time = fluid_.state().time;
@@ -119,7 +119,7 @@ void ImmersedStructure::write_frame(const std::string& path) {
   frame.J = &J_;
   frame.fiber_stretch = &stretch_;
   frame.activation_plane = &mesh_.activation_plane;
-  write_structure_vtu(path, frame);
+  write_structure_vtu(path, frame, compression);
 }
 
 void ImmersedStructure::write_checkpoint(const std::string& path) const {

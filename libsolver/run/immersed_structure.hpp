@@ -53,7 +53,7 @@ class ImmersedStructure final : public ImmersedBody {
   /// axial velocity. None without planes.
   std::vector<BodyTable> tables() override;
 
-  void write_frame(const std::string& path) override;
+  void write_frame(const std::string& path, geom::VtkCompression compression) override;
   const geom::Points3& positions() const override { return coupling_->positions(); }
   const std::vector<StructureFace>& boundary() const override { return boundary_; }
 

@@ -373,19 +373,20 @@ void Simulation::write_output() {
   const double time = fluid_->state().time;
   char name[96];
   std::snprintf(name, sizeof name, "fields_%06ld.vti", step);
-  write_fields_vti((dir / name).string(), *fluid_);
+  const OutputSettings& out = case_.output;
+  write_fields_vti((dir / name).string(), *fluid_, out.vtk_compression);
   field_entries_.push_back({time, name});
   write_pvd((dir / "fields.pvd").string(), field_entries_);
   const bool two_phase = fluid_->two_phase();  // a homogeneous fluid has no interface to draw
   if (two_phase) {
     std::snprintf(name, sizeof name, "surface_%06ld.vtp", step);
-    write_zero_level_set_vtp((dir / name).string(), fluid_->grid(), fluid_->state().level_set);
+    write_zero_level_set_vtp((dir / name).string(), fluid_->grid(), fluid_->state().level_set, out.vtk_compression);
     surface_entries_.push_back({time, name});
     write_pvd((dir / "surface.pvd").string(), surface_entries_);
   }
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     std::snprintf(name, sizeof name, "%s_%06ld.vtu", bodies_[i]->name().c_str(), step);
-    bodies_[i]->write_frame((dir / name).string());
+    bodies_[i]->write_frame((dir / name).string(), out.vtk_compression);
     body_entries_[i].push_back({time, name});
     write_pvd((dir / (bodies_[i]->name() + ".pvd")).string(), body_entries_[i]);
   }
@@ -393,7 +394,6 @@ void Simulation::write_output() {
   if (two_phase) parts.push_back(&surface_entries_);
   for (const auto& e : body_entries_) parts.push_back(&e);
   write_pvd_parts((dir / "run.pvd").string(), parts);
-  const OutputSettings& out = case_.output;
   if (out.png_slice) {
     std::snprintf(name, sizeof name, "slice_%06ld.png", step);
     write_slice_png((dir / name).string(), *fluid_, out.png_axis, out.png_position, out.png_field);

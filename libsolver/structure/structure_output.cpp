@@ -39,7 +39,7 @@ vtkSmartPointer<vtkDoubleArray> point_vectors(const char* name, const geom::Poin
 
 }  // namespace
 
-void write_structure_vtu(const std::string& path, const StructureFrame& f) {
+void write_structure_vtu(const std::string& path, const StructureFrame& f, geom::VtkCompression compression) {
   if (!f.reference || !f.positions || !f.velocities || !f.lambda || !f.J || !f.fiber_stretch || !f.activation_plane)
     throw std::invalid_argument("write_structure_vtu: every array of the frame is required");
   const geom::TetMesh& m = *f.reference;
@@ -83,7 +83,7 @@ void write_structure_vtu(const std::string& path, const StructureFrame& f) {
 
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
   writer->SetInputData(grid);
-  geom::write_vtk_xml_atomically(writer, path);
+  geom::write_vtk_xml_atomically(writer, path, compression);
 }
 
 }  // namespace gisim::solver

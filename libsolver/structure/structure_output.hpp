@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "libgeom/io/vtk_xml_file.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 
 namespace gisim::solver {
@@ -24,6 +25,6 @@ struct StructureFrame {
 /// "displacement" [m] and "velocity" [m/s], cell arrays "layer", "activation_plane",
 /// "lambda", "J", "fiber_stretch". Written under a temporary name and renamed. Throws
 /// std::invalid_argument on missing or mis-sized arrays, std::runtime_error on I/O failure.
-void write_structure_vtu(const std::string& path, const StructureFrame& frame);
+void write_structure_vtu(const std::string& path, const StructureFrame& frame, geom::VtkCompression compression);
 
 }  // namespace gisim::solver

@@ -1,6 +1,7 @@
 // The stomach-geom tool end to end on coarse default models: Table 1, mesh validity, named
 // groups, layer volumes and thicknesses, output files, and bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <gmsh.h>
 
 #include <Eigen/Geometry>
@@ -36,7 +37,8 @@ struct ToolRun {
 };
 
 ToolRun run_tool(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("gisim_geom_cli_" + std::to_string(std::rand()) + ".log");
+  // Per process: ctest runs these tests side by side, and an unseeded rand() names one file for all.
+  const fs::path log = fs::temp_directory_path() / ("gisim_geom_cli_" + std::to_string(::getpid()) + ".log");
   const int status = std::system((kTool + " " + args + " > " + log.string() + " 2>&1").c_str());
   std::ifstream in(log);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

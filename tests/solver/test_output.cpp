@@ -14,6 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/csv_table.hpp"
@@ -107,4 +110,49 @@ TEST(Output, CsvTableRestartDropsLaterAndPartialRows) {
   std::ifstream in3(path);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in3), std::istreambuf_iterator<char>()), "step,value_m\n");
   std::filesystem::remove(path);
+}
+
+// output.vtk_compression: each choice names its compressor in the file header (what zlib-only
+// readers such as meshio look for) and reads back to the same values in VTK.
+TEST(Output, EveryCompressionReadsBackToTheSameFields) {
+  const fs::path root = fs::temp_directory_path() / ("gisim_test_compression_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  std::vector<double> pressure_sums;
+  for (const auto& [name, header] : std::vector<std::pair<std::string, std::string>>{
+           {"zlib", "vtkZLibDataCompressor"}, {"lz4", "vtkLZ4DataCompressor"}, {"none", ""}}) {
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "grid": {"cells": [12, 12, 12], "lower": [0, 0, 0], "upper": [0.01, 0.01, 0.01]},
+      "fluids": {"inside": {"density": 1500, "viscosity": 3e-3}, "outside": {"density": 1000, "viscosity": 1e-3}},
+      "initial": {"shape": {"type": "sphere", "center": [0.005, 0.005, 0.005], "radius": 0.003}},
+      "time": {"end": 1.0, "dt_max": 0.001, "max_steps": 1}
+    })");
+    j["output"]["vtk_compression"] = name;
+    const Case c = parse_case(j, "case.json");
+    EXPECT_EQ(geom::to_string(c.output.vtk_compression), name);
+    RunOptions options;
+    options.output_directory = (root / name).string();
+    options.quiet = true;
+    run_case(c, options);
+    for (const char* file : {"fields_000000.vti", "surface_000000.vtp"}) {
+      std::ifstream in(root / name / file, std::ios::binary);
+      std::string head(512, '\0');
+      in.read(head.data(), std::streamsize(head.size()));
+      if (header.empty())
+        EXPECT_EQ(head.find("compressor="), std::string::npos) << name << " " << file;
+      else
+        EXPECT_NE(head.find("compressor=\"" + header + "\""), std::string::npos) << name << " " << file;
+    }
+    vtkNew<vtkXMLImageDataReader> fields;
+    fields->SetFileName((root / name / "fields_000001.vti").c_str());
+    fields->Update();
+    vtkDataArray* p = fields->GetOutput()->GetCellData()->GetArray("pressure");
+    ASSERT_NE(p, nullptr) << name;
+    double sum = 0;
+    for (vtkIdType i = 0; i < p->GetNumberOfTuples(); ++i) sum += std::abs(p->GetComponent(i, 0));
+    pressure_sums.push_back(sum);
+  }
+  EXPECT_GT(pressure_sums[0], 0);
+  EXPECT_EQ(pressure_sums[0], pressure_sums[1]);  // lossless: the same doubles
+  EXPECT_EQ(pressure_sums[0], pressure_sums[2]);
+  fs::remove_all(root);
 }

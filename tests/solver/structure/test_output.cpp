@@ -41,7 +41,7 @@ TEST(StructureOutput, FrameReadsBack) {
   const auto dir = std::filesystem::temp_directory_path() / "gisim_structure_test";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "frame.vtu").string();
-  write_structure_vtu(path, f);
+  write_structure_vtu(path, f, geom::VtkCompression::LZ4);
 
   geom::CellFields cells;
   const geom::TetMesh back = geom::read_vtu(path, cells);
