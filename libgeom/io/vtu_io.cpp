@@ -34,17 +34,33 @@ const Eigen::MatrixXd* CellFields::find_real(const std::string& name) const {
 
 void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& fields) {
   const long m = mesh.tets.rows();
+  // Only the nodes the tets use, in the mesh's order: a mesh's surface-only nodes (the interior
+  // of the cavity_end disc) would be unconnected points here.
+  std::vector<vtkIdType> id_of(static_cast<std::size_t>(mesh.nodes.rows()), -1);
+  for (long e = 0; e < m; ++e)
+    for (int k = 0; k < 4; ++k) {
+      const int node = mesh.tets(e, k);
+      if (node < 0 || node >= mesh.nodes.rows())
+        throw std::runtime_error(path + ": tet " + std::to_string(e) + " has node index " + std::to_string(node) +
+                                 ", allowed 0.." + std::to_string(mesh.nodes.rows() - 1));
+      id_of[static_cast<std::size_t>(node)] = 0;
+    }
+  vtkIdType used = 0;
+  for (auto& id : id_of)
+    if (id == 0) id = used++;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(mesh.nodes.rows());
+  points->SetNumberOfPoints(used);
   for (long i = 0; i < mesh.nodes.rows(); ++i)
-    points->SetPoint(i, mesh.nodes(i, 0), mesh.nodes(i, 1), mesh.nodes(i, 2));
+    if (id_of[static_cast<std::size_t>(i)] >= 0)
+      points->SetPoint(id_of[static_cast<std::size_t>(i)], mesh.nodes(i, 0), mesh.nodes(i, 1), mesh.nodes(i, 2));
 
   vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(points);
   grid->Allocate(m);
   for (long e = 0; e < m; ++e) {
-    vtkIdType ids[4] = {mesh.tets(e, 0), mesh.tets(e, 1), mesh.tets(e, 2), mesh.tets(e, 3)};
+    vtkIdType ids[4];
+    for (int k = 0; k < 4; ++k) ids[k] = id_of[static_cast<std::size_t>(mesh.tets(e, k))];
     grid->InsertNextCell(VTK_TETRA, 4, ids);
   }
 
@@ -83,8 +99,11 @@ void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& f
 }
 
 TetMesh read_vtu(const std::string& path, CellFields& fields) {
-  if (!std::filesystem::is_regular_file(path))
-    throw std::runtime_error(path + ": file does not exist or is not a regular file");
+  std::error_code ec;  // an over-long name or a symlink loop is an answer, not an exception
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(
+        path + ": file does not exist or is not a regular file" +
+        (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : std::string()));
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK XML unstructured grid");
   reader->SetFileName(path.c_str());
@@ -144,11 +163,7 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
     for (int r = 0; r <= mesh.tet_region.maxCoeff(); ++r) mesh.region_names.push_back("layer_" + std::to_string(r));
   mesh.tri_surface.resize(0);
   validate_tet_mesh(mesh, path);
-  for (long e = 0; e < m; ++e) {
-    const double v = tet_signed_volume(mesh.nodes.row(mesh.tets(e, 0)), mesh.nodes.row(mesh.tets(e, 1)),
-                                       mesh.nodes.row(mesh.tets(e, 2)), mesh.nodes.row(mesh.tets(e, 3)));
-    if (v < 0) std::swap(mesh.tets(e, 2), mesh.tets(e, 3));
-  }
+  orient_tets(mesh, path);
   return mesh;
 }
 

@@ -21,7 +21,8 @@ struct CellFields {
   const Eigen::MatrixXd* find_real(const std::string& name) const;
 };
 
-/// Writes mesh (tets only) and fields to `path` (binary-appended VTK XML). The region of each
+/// Writes mesh (tets only, and of its nodes those the tets use, renumbered in order) and fields
+/// to `path` (binary-appended VTK XML). The region of each
 /// cell is written as the int field "layer" and the region names as the field-data string
 /// array "layer_names". Writes to a temporary name and renames, so `path` is never half-written.
 void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& fields);

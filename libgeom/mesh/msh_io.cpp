@@ -34,8 +34,11 @@ std::vector<NamedGroup> named_groups(int dim) {
 }  // namespace
 
 TetMesh read_msh(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw std::runtime_error(path + ": mesh file does not exist or is not a regular file");
+  std::error_code ec;  // an over-long name or a symlink loop is an answer, not an exception
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(
+        path + ": mesh file does not exist or is not a regular file" +
+        (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : std::string()));
   GmshSession session(0);
   gmsh_call(path, [&] { gmsh::open(path); });
   return tet_mesh_of_current_model(path);
@@ -113,11 +116,7 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
     mesh.tets.resize(static_cast<long>(tets.size()), 4);
     mesh.tet_region.resize(static_cast<long>(tets.size()));
     for (std::size_t e = 0; e < tets.size(); ++e) {
-      auto& t = tets[e];
-      const double v =
-          tet_signed_volume(mesh.nodes.row(t[0]), mesh.nodes.row(t[1]), mesh.nodes.row(t[2]), mesh.nodes.row(t[3]));
-      if (v < 0) std::swap(t[2], t[3]);
-      for (int k = 0; k < 4; ++k) mesh.tets(static_cast<long>(e), k) = t[k];
+      for (int k = 0; k < 4; ++k) mesh.tets(static_cast<long>(e), k) = tets[e][k];
       mesh.tet_region(static_cast<long>(e)) = tet_region[e];
     }
     mesh.tris.resize(static_cast<long>(tris.size()), 3);
@@ -128,6 +127,7 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
     }
   });
   validate_tet_mesh(mesh, source);
+  orient_tets(mesh, source);
   return mesh;
 }
 

@@ -44,6 +44,17 @@ bool triangle_plane_cut(const Eigen::Vector3d& a, const Eigen::Vector3d& b, cons
 /// no degenerate tets. Throws std::runtime_error naming `source` and the first offending item.
 void validate_tet_mesh(const TetMesh& mesh, const std::string& source);
 
+/// Orients every tet positively (swapping its last two nodes where its volume is negative), so
+/// a mesh written with the opposite orientation or with some tets' vertex order swapped is
+/// accepted, then refuses a tangled mesh: one where two tets sharing a face have their
+/// opposite nodes on the same side of it (they overlap), or a face is shared by more than two.
+/// Needs a mesh that passes validate_tet_mesh. Throws std::runtime_error
+/// "SOURCE: N tangled elements (first: element E ...)".
+void orient_tets(TetMesh& mesh, const std::string& source);
+
+/// The faces used by one tet only (the mesh's boundary), each as a triangle of its tet's nodes.
+Triangles boundary_faces(const TetMesh& mesh);
+
 /// Total volume of the tets of one region [m^3] (all regions when region < 0).
 double region_volume(const TetMesh& mesh, int region);
 

@@ -20,6 +20,7 @@
 #include "libgeom/checks/surface_checks.hpp"
 #include "libgeom/io/staging_dir.hpp"
 #include "libgeom/io/surface_io.hpp"
+#include "libgeom/io/vtu_io.hpp"
 #include "libgeom/mesh/msh_io.hpp"
 #include "libgeom/stomach/geometry_params.hpp"
 
@@ -101,6 +102,22 @@ TEST_F(StomachGeomTool, EveryTetrahedronHasPositiveVolumeAsWritten) {
     non_positive += v <= 0;
   }
   EXPECT_EQ(non_positive, 0);
+}
+
+TEST_F(StomachGeomTool, EveryNodeOfTheVtuBelongsToATet) {
+  // The .msh keeps the interior nodes of the cavity_end disc (its triangles use them); the
+  // .vtu, tets only, must not carry them as unconnected points.
+  for (const char* model : {"stomach", "combined", "esophagus"}) {
+    CellFields fields;
+    const TetMesh vtu = read_vtu((root() / model / (std::string(model) + ".vtu")).string(), fields);
+    std::vector<char> used(static_cast<std::size_t>(vtu.nodes.rows()), 0);
+    for (long e = 0; e < vtu.tets.rows(); ++e)
+      for (int k = 0; k < 4; ++k) used[static_cast<std::size_t>(vtu.tets(e, k))] = 1;
+    EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0) << model;
+    const TetMesh msh = read_msh((root() / model / (std::string(model) + ".msh")).string());
+    EXPECT_EQ(vtu.tets.rows(), msh.tets.rows()) << model;
+    EXPECT_LE(vtu.nodes.rows(), msh.nodes.rows()) << model;
+  }
 }
 
 TEST_F(StomachGeomTool, MeshHasNamedLayersAndSurfacesAndLayerVolumesMatchCad) {

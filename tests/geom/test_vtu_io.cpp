@@ -81,3 +81,32 @@ TEST(ModelFiles, JsonOnAFullDiskIsAnErrorAndLeavesNoFile) {
   EXPECT_FALSE(fs::exists(fs::symlink_status(gisim::core::temporary_path(path))));
   fs::remove_all(dir);
 }
+
+TEST(VtuIo, WritesOnlyTheNodesTheTetsUseRenumberedInOrder) {
+  const fs::path dir = fresh_folder("gisim_vtu_orphans");
+  // Two tets on 5 of 8 nodes: nodes 0, 3 and 6 carry only (say) a surface, no tet.
+  TetMesh m;
+  m.nodes.resize(8, 3);
+  m.nodes << 9, 9, 9, 0, 0, 0, 1, 0, 0, 8, 8, 8, 0, 1, 0, 0, 0, 1, 7, 7, 7, 1, 1, 1;
+  m.tets.resize(2, 4);
+  m.tets << 1, 2, 4, 5, 2, 7, 4, 5;
+  m.tet_region = Eigen::VectorXi::Zero(2);
+  m.region_names = {"CM"};
+  m.tri_surface.resize(0);
+  const std::string path = (dir / "m.vtu").string();
+  write_vtu(path, m, {});
+  CellFields fields;
+  const TetMesh back = read_vtu(path, fields);
+  ASSERT_EQ(back.nodes.rows(), 5);
+  std::vector<int> used(5, 0);
+  for (long e = 0; e < 2; ++e)
+    for (int k = 0; k < 4; ++k) {
+      ++used[static_cast<std::size_t>(back.tets(e, k))];
+      // The same corner, exactly: renumbering moves no coordinate.
+      EXPECT_EQ((back.nodes.row(back.tets(e, k)) - m.nodes.row(m.tets(e, k))).norm(), 0.0);
+    }
+  for (int n : used) EXPECT_GT(n, 0);
+  // Kept in the mesh's order: 1, 2, 4, 5, 7 become 0..4.
+  EXPECT_EQ(back.nodes.row(4), m.nodes.row(7));
+  fs::remove_all(dir);
+}
