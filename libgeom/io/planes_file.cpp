@@ -109,6 +109,57 @@ Points3 read_curve(JsonReader& r, const std::string& key) {
   return p;
 }
 
+// The centre of a plane's section of the mesh's cavity: the plane cuts the boundary triangles
+// into segments; from a trial centre, 64 rays in the plane find the nearest segment each way,
+// and the mean midpoint of the opposite pairs (a chord through the trial centre) is the next
+// trial. An ellipse's chords through its centre are halved by it, so the centre is the fixed
+// point; pairs with a missing side (an opening such as the cardia) drop out symmetrically.
+// Returns false when fewer than half the chords close within `reach` of the trial centre.
+bool cavity_section_centre(const Triangles& boundary, const Points3& nodes, const SectionPlane& p, double reach,
+                           Eigen::Vector3d& centre) {
+  std::vector<std::array<Eigen::Vector2d, 2>> segments;
+  const auto in_plane = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector2d((x - p.origin).dot(p.major_axis), (x - p.origin).dot(p.minor_axis));
+  };
+  for (Eigen::Index t = 0; t < boundary.rows(); ++t) {
+    std::array<Eigen::Vector3d, 2> cut;
+    if (triangle_plane_cut(nodes.row(boundary(t, 0)).transpose(), nodes.row(boundary(t, 1)).transpose(),
+                           nodes.row(boundary(t, 2)).transpose(), p.origin, p.normal, cut)) {
+      const Eigen::Vector2d a = in_plane(cut[0]), b = in_plane(cut[1]);
+      if (a.norm() < 2 * reach || b.norm() < 2 * reach) segments.push_back({a, b});
+    }
+  }
+  constexpr int kRays = 64;
+  const auto nearest = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+    double best = HUGE_VAL;
+    for (const auto& s : segments) {
+      const Eigen::Vector2d e = s[1] - s[0], w = s[0] - c;
+      const double den = d.x() * e.y() - d.y() * e.x();
+      if (den == 0) continue;
+      const double t = (w.x() * e.y() - w.y() * e.x()) / den, u = (w.x() * d.y() - w.y() * d.x()) / den;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    return best;
+  };
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int chords = 0;
+    for (int k = 0; k < kRays / 2; ++k) {
+      const double angle = 2 * M_PI * k / kRays;
+      const Eigen::Vector2d d(std::cos(angle), std::sin(angle));
+      const double forward = nearest(c, d), backward = nearest(c, -d);
+      if (forward > reach || backward > reach) continue;
+      sum += c + 0.5 * (forward - backward) * d;
+      ++chords;
+    }
+    if (2 * chords < kRays / 2) return false;
+    c = sum / chords;
+  }
+  centre = p.origin + c.x() * p.major_axis + c.y() * p.minor_axis;
+  return true;
+}
+
 }  // namespace
 
 PlanesFile make_planes_file(const StomachLayout& layout, const GeometryParams& params, ModelKind kind) {
@@ -245,6 +296,25 @@ void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, cons
     if (!inside(planes.centerline.points.row(i).transpose()))
       throw core::InputError(core::field_message(planes_path, "centerline.samples[" + std::to_string(i) + "].point",
                                                  vec(planes.centerline.points.row(i).transpose()), box));
+  // Each plane's ellipse must sit on the cavity it names: a file of another mesh, or one moved
+  // by more than a fraction of the section (here 10% of the semi-minor axis, 2 mm on a 20 mm
+  // lumen, less than the 3 mm of the wall), would put fibers and sections in the wrong place.
+  const Triangles boundary = boundary_faces(mesh);
+  for (const auto& p : planes.planes) {
+    const std::string field = "planes[" + std::to_string(p.index - 1) + "].origin";
+    Eigen::Vector3d centre;
+    if (!cavity_section_centre(boundary, mesh.nodes, p, 2 * p.semi_major, centre))
+      throw core::InputError(core::field_message(
+          planes_path, field, vec(p.origin),
+          "the plane through it does not cut a cavity wall of " + mesh_path + " around it (within 2 semi_major)"));
+    const double offset = (centre - p.origin).norm(), allowed = 0.1 * p.semi_minor;
+    if (offset > allowed) {
+      std::ostringstream s;
+      s << "lies " << offset * 1e3 << " mm from the centre " << vec_str(centre) << " of the plane's cavity section in "
+        << mesh_path << "; allowed: " << allowed * 1e3 << " mm (10% of semi_minor)";
+      throw core::InputError(core::field_message(planes_path, field, vec(p.origin), s.str()));
+    }
+  }
 }
 
 }  // namespace gisim::geom
