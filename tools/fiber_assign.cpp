@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "libfiber/assign/fiber_assign.hpp"
 #include "libfiber/io/fiber_mesh_file.hpp"
@@ -23,6 +24,13 @@
 #include "libgeom/mesh/msh_io.hpp"
 
 namespace {
+
+// --name becomes a file name inside --out: anything else would write outside that folder.
+void check_plain_name(const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    throw std::runtime_error("--name '" + name + "': must be a plain file name (not empty, no '/', not '.' or '..')");
+}
 
 struct Options {
   std::string mesh, planes, params, guide_curves, out, name = "stomach_fibers";
@@ -51,7 +59,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", opt.quiet, "no progress messages on stderr");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+  }
   gisim::geom::remove_staging_folders_on_signal();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
@@ -64,6 +76,7 @@ int main(int argc, char** argv) {
 
   try {
     // 2. Read and validate every input before anything is written.
+    check_plain_name(opt.name);
     progress.begin("reading " + opt.mesh + ", " + opt.planes + ", " + opt.params);
     const gisim::geom::TetMesh mesh = gisim::geom::read_msh(opt.mesh);
     // Initialising Gmsh sets OpenMP's thread count to Gmsh's General.NumThreads (1): restore it.

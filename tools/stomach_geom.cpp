@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "libgeom/core/json_reader.hpp"
@@ -20,6 +21,13 @@
 using namespace gisim::geom;
 
 namespace {
+
+// --name becomes a file name inside --out: anything else would write outside that folder.
+void check_plain_name(const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    throw std::runtime_error("--name '" + name + "': must be a plain file name (not empty, no '/', not '.' or '..')");
+}
 
 struct Options {
   std::string params = GISIM_DEFAULT_PARAMS, out, model = "stomach", surface_format = "stl", name, set_file;
@@ -80,7 +88,11 @@ int main(int argc, char** argv) {
   app.add_flag("--design-only", opt.design_only,
                "Validate the parameters and print the design Table 1 figures; build and write nothing");
   app.add_flag("--quiet", opt.quiet, "Print nothing but errors");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+  }
   remove_staging_folders_on_signal();
 
   try {
@@ -91,6 +103,7 @@ int main(int argc, char** argv) {
     if (opt.mesh_size > 0) overrides.push_back("mesh.size=" + std::to_string(opt.mesh_size));
     const GeometryParams params = read_geometry_params(opt.params, overrides);
     const ModelKind kind = model_kind_from_string(opt.model);
+    if (app.count("--name") > 0) check_plain_name(opt.name);
     if (opt.name.empty()) opt.name = opt.model;
     const StomachLayout layout(params.stomach, params.source);
     if (!opt.design_only && opt.out.empty())

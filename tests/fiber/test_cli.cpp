@@ -246,5 +246,50 @@ TEST(Cli, UnknownParameterIsRejected) {
   EXPECT_TRUE(nothing_written(out));
 }
 
+TEST(Cli, NameMustBeAPlainFileName) {
+  const MeshFiles f = tube_files(work_dir(), TubeShape{});
+  for (const std::string name : {"../../x", "a/b", ".", "..", ""}) {
+    const std::string out = fresh_out("bad_name");
+    const CliResult r = fiber_assign(standard_args(f, out) + " --name '" + name + "'", "bad_name");
+    expect_one_line_error(r, "--name '" + name + "': must be a plain file name (not empty, no '/', not '.' or '..')");
+    EXPECT_TRUE(nothing_written(out)) << name;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(work_dir()).parent_path() / "x.vtu"));
+}
+
+TEST(Cli, CommandLineErrorsExit1AndHelpExits0) {
+  const MeshFiles f = tube_files(work_dir(), TubeShape{});
+  const std::string out = fresh_out("bad_args");
+  for (const std::string args : {" --threads -1", " --glyph-length 0", " --no-such-option", ""}) {
+    const std::string line = args.empty() ? "--out " + out : standard_args(f, out) + args;
+    EXPECT_EQ(fiber_assign(line, "bad_args").status, 1) << args;
+  }
+  EXPECT_EQ(fiber_assign("--help", "help").status, 0);
+  EXPECT_TRUE(nothing_written(out));
+}
+
+// Planes moved sideways: half a millimetre is drawing error, 5 mm (more than the 3.5 mm layer)
+// is another cavity position, refused by the centre-of-section check (allowed 2 mm here).
+TEST(Cli, PlanesShiftedAcrossTheWallAreRejected) {
+  const MeshFiles f = tube_files(work_dir(), TubeShape{});
+  auto shifted = [&](double dx, const std::string& tag) {
+    MeshFiles m = f;
+    m.planes = edited_copy(f.planes, tag, [&](nlohmann::json& j) {
+      for (auto& p : j["planes"]) p["origin"][0] = p["origin"][0].get<double>() + dx;
+      for (auto& c : j["centerline"]["samples"]) c["point"][0] = c["point"][0].get<double>() + dx;
+    });
+    return m;
+  };
+  const std::string ok = fresh_out("shift_small");
+  const CliResult small = fiber_assign(standard_args(shifted(0.0005, "planes_shift_small"), ok), "shift_small");
+  EXPECT_EQ(small.status, 0) << small.err;
+  const std::string out = fresh_out("shift_large");
+  const CliResult large = fiber_assign(standard_args(shifted(0.005, "planes_shift_large"), out), "shift_large");
+  expect_one_line_error(large, "field 'planes[0].origin' = [0.005,");
+  expect_one_line_error(large, "mm from the centre");
+  expect_one_line_error(large, "allowed: 2 mm (10% of semi_minor)");
+  EXPECT_TRUE(nothing_written(out));
+}
+
 }  // namespace
 }  // namespace gisim::fiber::test

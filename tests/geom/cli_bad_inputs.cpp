@@ -103,3 +103,26 @@ TEST(StomachGeomBadInputs, OneLineFileErrors) {
   gisim::test::expect_file_error(s.run(broken), "invalid JSON", broken, "invalid JSON: .+");
   EXPECT_TRUE(s.no_output());
 }
+
+TEST(StomachGeomBadInputs, NameMustBeAPlainFileName) {
+  const Scratch s;
+  const std::string out = (s.dir / "out").string();
+  for (const std::string name : {"../../x", "a/b", "/tmp/x", ".", "..", ""}) {
+    const gisim::test::ToolRun r = gisim::test::run_tool(
+        kTool + " --quiet --mesh-size 0.01 --out " + out + " --name '" + name + "'", (s.dir / "stderr").string());
+    const std::string m = gisim::test::one_line_error(r, "--name " + name);
+    EXPECT_EQ(m, "--name '" + name + "': must be a plain file name (not empty, no '/', not '.' or '..')");
+    EXPECT_TRUE(s.no_output()) << name;
+  }
+  EXPECT_FALSE(fs::exists(s.dir.parent_path().parent_path() / "x.msh"));
+}
+
+TEST(StomachGeomBadInputs, CommandLineErrorsExit1AndHelpExits0) {
+  const Scratch s;
+  const std::string err = (s.dir / "stderr").string();
+  for (const std::string args : {"--threads -1", "--model liver", "--mesh-size 0", "--no-such-option", "extra"}) {
+    const gisim::test::ToolRun r = gisim::test::run_tool(kTool + " --quiet " + args, err);
+    EXPECT_EQ(r.status, 1) << args << ": " << r.err;
+  }
+  EXPECT_EQ(gisim::test::run_tool(kTool + " --help", err).status, 0);
+}
