@@ -115,8 +115,10 @@ Points3 read_curve(JsonReader& r, const std::string& key) {
 // trial. An ellipse's chords through its centre are halved by it, so the centre is the fixed
 // point; pairs with a missing side (an opening such as the cardia) drop out symmetrically.
 // Returns false when fewer than half the chords close within `reach` of the trial centre.
+// `edge` is the mean length of the cut segments within `reach` of the origin: the facets'
+// size, which bounds how far a faceted section's centre may sit from the smooth one's.
 bool cavity_section_centre(const Triangles& boundary, const Points3& nodes, const SectionPlane& p, double reach,
-                           Eigen::Vector3d& centre) {
+                           Eigen::Vector3d& centre, double& edge) {
   std::vector<std::array<Eigen::Vector2d, 2>> segments;
   const auto in_plane = [&](const Eigen::Vector3d& x) {
     return Eigen::Vector2d((x - p.origin).dot(p.major_axis), (x - p.origin).dot(p.minor_axis));
@@ -129,6 +131,14 @@ bool cavity_section_centre(const Triangles& boundary, const Points3& nodes, cons
       if (a.norm() < 2 * reach || b.norm() < 2 * reach) segments.push_back({a, b});
     }
   }
+  double length = 0;
+  int cut = 0;
+  for (const auto& seg : segments)
+    if ((seg[1] - seg[0]).norm() > 0 && std::min(seg[0].norm(), seg[1].norm()) < reach) {
+      length += (seg[1] - seg[0]).norm();
+      ++cut;
+    }
+  edge = cut > 0 ? length / cut : 0;
   constexpr int kRays = 64;
   const auto nearest = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
     double best = HUGE_VAL;
@@ -297,21 +307,25 @@ void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, cons
       throw core::InputError(core::field_message(planes_path, "centerline.samples[" + std::to_string(i) + "].point",
                                                  vec(planes.centerline.points.row(i).transpose()), box));
   // Each plane's ellipse must sit on the cavity it names: a file of another mesh, or one moved
-  // by more than a fraction of the section (here 10% of the semi-minor axis, 2 mm on a 20 mm
-  // lumen, less than the 3 mm of the wall), would put fibers and sections in the wrong place.
+  // by more than a fraction of the section (10% of the semi-minor axis, 2 mm on a 20 mm lumen,
+  // less than the 3 mm of the wall), would put fibers and sections in the wrong place. A coarse
+  // mesh's facets move the section's centre too (1.3 mm at the duodenal end of an 8 mm mesh):
+  // half their length is allowed on top.
   const Triangles boundary = boundary_faces(mesh);
   for (const auto& p : planes.planes) {
     const std::string field = "planes[" + std::to_string(p.index - 1) + "].origin";
     Eigen::Vector3d centre;
-    if (!cavity_section_centre(boundary, mesh.nodes, p, 2 * p.semi_major, centre))
+    double edge = 0;
+    if (!cavity_section_centre(boundary, mesh.nodes, p, 2 * p.semi_major, centre, edge))
       throw core::InputError(core::field_message(
           planes_path, field, vec(p.origin),
           "the plane through it does not cut a cavity wall of " + mesh_path + " around it (within 2 semi_major)"));
-    const double offset = (centre - p.origin).norm(), allowed = 0.1 * p.semi_minor;
+    const double offset = (centre - p.origin).norm(), allowed = 0.1 * p.semi_minor + 0.5 * edge;
     if (offset > allowed) {
       std::ostringstream s;
       s << "lies " << offset * 1e3 << " mm from the centre " << vec_str(centre) << " of the plane's cavity section in "
-        << mesh_path << "; allowed: " << allowed * 1e3 << " mm (10% of semi_minor)";
+        << mesh_path << "; allowed: " << allowed * 1e3 << " mm (10% of semi_minor + half the " << edge * 1e3
+        << " mm facets there)";
       throw core::InputError(core::field_message(planes_path, field, vec(p.origin), s.str()));
     }
   }

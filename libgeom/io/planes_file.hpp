@@ -66,8 +66,9 @@ PlanesFile read_planes_file(const std::string& path);
 /// Checks that a planes file fits a mesh: model and mesh regions agree (esophagus regions only
 /// with an esophagus model), every plane origin and centerline point lies inside the mesh
 /// bounding box enlarged by 10% of its diagonal, and every plane's origin lies within 10% of its
-/// semi_minor of the centre of the plane's section of the mesh's cavity (the inner boundary the
-/// plane cuts, found by chords through the origin within 2 semi_major). Throws
+/// semi_minor plus half the local facet size of the centre of the plane's section of the mesh's
+/// cavity (the inner boundary the plane cuts, found by chords through the origin within 2
+/// semi_major). Throws
 /// core::InputError naming `planes_path`, the field and the mesh.
 void check_planes_match_mesh(const PlanesFile& planes, const TetMesh& mesh, const std::string& planes_path,
                              const std::string& mesh_path);

@@ -269,7 +269,8 @@ TEST(Cli, CommandLineErrorsExit1AndHelpExits0) {
 }
 
 // Planes moved sideways: half a millimetre is drawing error, 5 mm (more than the 3.5 mm layer)
-// is another cavity position, refused by the centre-of-section check (allowed 2 mm here).
+// is another cavity position, refused by the centre-of-section check (allowed 2 mm + half the
+// ~2.5 mm facets here).
 TEST(Cli, PlanesShiftedAcrossTheWallAreRejected) {
   const MeshFiles f = tube_files(work_dir(), TubeShape{});
   auto shifted = [&](double dx, const std::string& tag) {
@@ -287,7 +288,7 @@ TEST(Cli, PlanesShiftedAcrossTheWallAreRejected) {
   const CliResult large = fiber_assign(standard_args(shifted(0.005, "planes_shift_large"), out), "shift_large");
   expect_one_line_error(large, "field 'planes[0].origin' = [0.005,");
   expect_one_line_error(large, "mm from the centre");
-  expect_one_line_error(large, "allowed: 2 mm (10% of semi_minor)");
+  expect_one_line_error(large, "mm (10% of semi_minor + half the ");
   EXPECT_TRUE(nothing_written(out));
 }
 
