@@ -4,8 +4,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <system_error>
 
 #include "libgeom/core/json_reader.hpp"
+#include "libgeom/io/planes_file.hpp"
+#include "libsolver/monitor/cavity_monitor.hpp"
 
 namespace gisim::solver {
 
@@ -20,6 +26,29 @@ using nlohmann::json;
 constexpr int kMaxShapeDepth = 32;
 // Positions and lengths of a case [m]: far beyond any box the solver can grid.
 const core::Range kCoordinate = between(-1e6, 1e6, "m");
+// Grid corners [m]: a kilometre covers any organ or tank this solver is for, and with at least
+// one cell per axis and upper > lower keeps h finite and positive.
+const core::Range kGridCoordinate = between(-1e3, 1e3, "m");
+// More steps than this is a case that will not finish (about 1e7 steps of the smallest grid
+// already take days); warned, not refused, since the bound may be intended.
+constexpr double kStepWarning = 1e7;
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+// Available memory [bytes] (MemAvailable of /proc/meminfo), or 0 where unknown.
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key, unit;
+  double kib = 0;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024.0;
+  return 0;
+}
 
 Shape parse_shape(JsonReader r, int depth) {
   Shape s;
@@ -88,15 +117,31 @@ std::string resolve_path(const std::string& case_file, const std::string& p) {
   return (std::filesystem::path(case_file).parent_path() / path).lexically_normal().string();
 }
 
+// "" when `path` is a regular file, else why not; never throws (an over-long name or a symlink
+// loop is an answer, not an exception).
+std::string not_a_file(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) return ec.message();
+  if (!std::filesystem::is_regular_file(st)) return "no such file";
+  return "";
+}
+
 StructureSettings parse_structure(JsonReader st, const std::string& source) {
   StructureSettings s;
   s.mesh = resolve_path(source, st.text("mesh"));
-  if (!std::filesystem::is_regular_file(s.mesh))
-    st.fail("mesh", json(s.mesh), "no such file (paths are relative to the case file's folder)");
+  if (const std::string why = not_a_file(s.mesh); !why.empty())
+    st.fail("mesh", json(s.mesh), why + " (paths are relative to the case file's folder)");
   // Materials and activation: a file name (relative to the case) or the block itself.
   auto file_or_block = [&](const std::string& key, auto parse_block, auto load_file) {
     const json& v = st.value(key);
-    if (v.is_string()) return load_file(resolve_path(source, v.get<std::string>()));
+    if (v.is_string()) {
+      const std::string path = resolve_path(source, v.get<std::string>());
+      std::error_code ec;
+      if (!std::filesystem::is_directory(path, ec) && ec && ec != std::errc::no_such_file_or_directory)
+        st.fail(key, json(path), ec.message() + " (a file name relative to the case file's folder, or the block)");
+      return load_file(path);
+    }
     if (!v.is_object()) st.fail(key, "must be a file name or an object");
     return parse_block(st.object(key));
   };
@@ -116,12 +161,37 @@ StructureSettings parse_structure(JsonReader st, const std::string& source) {
   if (st.has("cavity_layers")) s.cavity_layers = st.texts("cavity_layers");
   if (st.has("sections")) {
     s.sections = resolve_path(source, st.text("sections"));
-    if (!std::filesystem::is_regular_file(s.sections))
-      st.fail("sections", json(s.sections),
-              "no such file (a stomach-geom planes.json, relative to the case file's folder)");
+    if (const std::string why = not_a_file(s.sections); !why.empty())
+      st.fail("sections", json(s.sections), why + " (a stomach-geom planes.json, relative to the case file's folder)");
   }
   st.finish();
   return s;
+}
+
+// What the run builds from the structure block that can refuse it, built here so that `gisim
+// check` refuses what `gisim run` would: the cavity's layers and wall, the sections' fit.
+void check_structure(const StructureSettings& s, const StructureMesh& mesh, double h, const std::string& source) {
+  for (std::size_t i = 0; i < s.cavity_layers.size(); ++i)
+    if (mesh.mesh.region_index(s.cavity_layers[i]) < 0) {
+      std::string names;
+      for (const auto& n : mesh.mesh.region_names) names += (names.empty() ? "" : ", ") + n;
+      throw core::InputError(core::field_message(source, "structure.cavity_layers[" + std::to_string(i) + "]",
+                                                 json(s.cavity_layers[i]),
+                                                 "must be a layer of " + s.mesh + ": allowed: " + names));
+    }
+  if (!s.sections.empty() && s.cavity_layers.empty())
+    throw core::InputError(core::field_message(source, "structure.sections", json(s.sections),
+                                               "needs structure.cavity_layers (the wall the sections cut)"));
+  if (s.cavity_layers.empty()) return;
+  try {
+    const CavityMonitor cavity(mesh.mesh, s.cavity_layers, h, s.mesh);
+  } catch (const core::InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw core::InputError(e.what());
+  }
+  if (!s.sections.empty())
+    geom::check_planes_match_mesh(geom::read_planes_file(s.sections), mesh.mesh, s.sections, s.mesh);
 }
 
 const char* kFaceNames[3][2] = {{"x_low", "x_high"}, {"y_low", "y_high"}, {"z_low", "z_high"}};
@@ -138,7 +208,15 @@ Case parse_case(const json& j, const std::string& source) {
   };
 
   // The structure first: a grid may be sized around it.
-  if (root.has("structure")) c.structure = parse_structure(root.object("structure"), source);
+  std::optional<StructureMesh> structure_mesh;
+  if (root.has("structure")) {
+    c.structure = parse_structure(root.object("structure"), source);
+    structure_mesh = read_structure_vtu(c.structure->mesh);
+    if (!j.at("structure").contains("activation"))
+      c.warnings.push_back(source +
+                           ": structure.activation is absent: the structure stays passive (every fiber at its rest "
+                           "length, lambda = 1); name a gisim-activation file to contract it");
+  }
 
   JsonReader grid = root.object_or_empty("grid");
   if (grid.has("spacing")) {
@@ -148,9 +226,8 @@ Case parse_case(const json& j, const std::string& source) {
     const double margin = grid.number("margin", between(0, 10, "m"));
     if (!c.structure) grid.fail("spacing", "sizes the grid around the structure: needs a \"structure\" block");
     if (margin < 3 * h) grid.fail("margin", "must be at least 3 cells (3 * spacing): the delta kernel reaches 2 cells");
-    const StructureMesh mesh = read_structure_vtu(c.structure->mesh);
-    const Eigen::Vector3d lo = mesh.mesh.nodes.colwise().minCoeff().transpose(),
-                          hi = mesh.mesh.nodes.colwise().maxCoeff().transpose();
+    const Eigen::Vector3d lo = structure_mesh->mesh.nodes.colwise().minCoeff().transpose(),
+                          hi = structure_mesh->mesh.nodes.colwise().maxCoeff().transpose();
     for (int d = 0; d < 3; ++d) {
       const double lower = h * std::floor((lo[d] - margin) / h), upper = h * std::ceil((hi[d] + margin) / h);
       f.grid.n[d] = int(std::lround((upper - lower) / h));
@@ -165,7 +242,8 @@ Case parse_case(const json& j, const std::string& source) {
         grid.fail("cells", "each entry must be an integer in [1, 4096]");
       f.grid.n[d] = cells[d].get<int>();
     }
-    const Eigen::Vector3d lower = grid.vector3("lower", kCoordinate), upper = grid.vector3("upper", kCoordinate);
+    const Eigen::Vector3d lower = grid.vector3("lower", kGridCoordinate),
+                          upper = grid.vector3("upper", kGridCoordinate);
     std::array<double, 3> h{};
     for (int d = 0; d < 3; ++d) {
       if (upper[d] <= lower[d]) grid.fail("upper", "must exceed grid.lower in every component");
@@ -178,6 +256,15 @@ Case parse_case(const json& j, const std::string& source) {
     f.grid.h = h[0];
   }
   grid.finish();
+  const double cells = double(f.grid.n[0]) * f.grid.n[1] * f.grid.n[2];
+  const double needed = estimated_run_bytes(cells), available = available_memory_bytes();
+  if (available > 0 && needed > available)
+    fail_at(grid.has("spacing") ? "grid.spacing" : "grid.cells",
+            grid.has("spacing") ? json(f.grid.h) : json(j["grid"]["cells"]),
+            number_text(cells) + " cells need about " + number_text(needed / 1e9) + " GB (" +
+                number_text(kRunBytesPerCell) + " bytes per cell), more than the " + number_text(available / 1e9) +
+                " GB this machine has available (MemAvailable): use fewer or larger cells");
+  if (c.structure) check_structure(*c.structure, *structure_mesh, f.grid.h, source);
 
   JsonReader fluids = root.object_or_empty("fluids");
   const char* phase_names[2] = {"inside", "outside"};
@@ -238,6 +325,22 @@ Case parse_case(const json& j, const std::string& source) {
   f.dt_max = time.number("dt_max", c.end_time / 10, positive("s", 1e9));
   c.max_steps = time.integer("max_steps", c.max_steps, 0, 1000000000L);
   time.finish();
+  {
+    // The bounds that do not depend on the flow: the step can only be smaller than these.
+    std::pair<double, std::string> bound{f.dt_max, "time.dt_max"};
+    double nu_max = 0;
+    for (const auto& fl : f.fluids) nu_max = std::max(nu_max, fl.viscosity / fl.density);
+    if (nu_max > 0) {
+      const double viscous = f.cfl * f.grid.h * f.grid.h / (6 * nu_max);
+      if (viscous < bound.first) bound = {viscous, "the viscous bound cfl h^2 rho / (6 mu)"};
+    }
+    const double steps = c.end_time / bound.first;
+    if (steps > kStepWarning && (c.max_steps == 0 || c.max_steps > kStepWarning))
+      c.warnings.push_back(source + ": time.end / dt = " + number_text(c.end_time) + " s / " +
+                           number_text(bound.first) + " s = " + number_text(steps) + " steps at least (dt set by " +
+                           bound.second + "), more than " + number_text(kStepWarning) +
+                           ": the run will not finish in any reasonable time");
+  }
 
   JsonReader ls = root.object_or_empty("level_set");
   f.reinit_interval = int(ls.integer("reinit_interval", f.reinit_interval, 0, 1000000));
@@ -290,7 +393,13 @@ Case parse_case(const json& j, const std::string& source) {
   return c;
 }
 
-Case load_case(const std::string& path) { return parse_case(core::load_json(path), path); }
+Case load_case(const std::string& path) {
+  Case c = parse_case(core::load_json(path), path);
+  for (const std::string& w : c.warnings) std::cerr << "gisim: warning: " << w << std::endl;
+  return c;
+}
+
+double estimated_run_bytes(double cells) { return kRunBaseBytes + kRunBytesPerCell * cells; }
 
 json to_json(const Case& c) {
   const FlowParameters& f = c.flow;

@@ -55,15 +55,29 @@ struct Case {
   long max_steps = 0;   ///< 0: unlimited
   OutputSettings output;
   std::optional<StructureSettings> structure;
+  std::vector<std::string> warnings;  ///< "FILE: ..." about a valid but doubtful case (load_case prints them)
 };
+
+/// Memory of a run [bytes] by the fluid grid's cell count: kRunBaseBytes + kRunBytesPerCell * cells.
+/// Fitted to the peak resident memory (run_summary.json) of two-phase `gisim run`s of 2 steps:
+/// 32^3 99 MB, 64^3 248 MB, 96^3 626 MB, 128^3 1341 MB, i.e. about 590 bytes per cell beyond
+/// 100 MB, rounded up.
+constexpr double kRunBytesPerCell = 600, kRunBaseBytes = 1e8;
+double estimated_run_bytes(double cells);
 
 /// Validates j (from file `source`) and fills every default (those of the structs above and
 /// of FlowParameters; dt_max defaults to end / 10). Unknown keys, wrong types, out-of-range
 /// values and union/difference nested deeper than 32 levels throw CaseError naming field,
 /// value and what is allowed; so do the material, activation and fiber mesh files it names.
+/// Refuses what a run would refuse later: grid corners beyond 1 km, a grid whose
+/// estimated_run_bytes exceed the machine's MemAvailable, cavity layers the mesh lacks or that
+/// bound no cavity, sections without cavity layers or whose planes do not fit the mesh's cavity
+/// (geom::check_planes_match_mesh). Warns (Case::warnings) when the structure has no
+/// activation (it stays passive) and when end / min(dt_max, viscous bound) exceeds 1e7 steps.
 Case parse_case(const nlohmann::json& j, const std::string& source);
 
 /// Reads and parses a case file (core::load_json); a missing file or invalid JSON is a CaseError.
+/// Prints the case's warnings to stderr, one line each ("gisim: warning: ...").
 Case load_case(const std::string& path);
 
 /// The resolved case (all defaults filled) in the case-file format.

@@ -11,6 +11,7 @@
 
 #include "../bad_inputs.hpp"
 #include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libgeom/io/vtu_io.hpp"
 #include "structure/tube_mesh.hpp"
 
@@ -76,6 +77,36 @@ std::string write_text(const Files& f, const std::string& name, const std::strin
   const std::string p = (f.dir / name).string();
   std::ofstream(p) << text;
   return p;
+}
+
+// planes.json for the test tube (inner radius 5 mm, axis z, 20 mm long): planes at z = 5, 10,
+// 15 mm, their origins moved by dx along x.
+std::string write_tube_planes(const Files& f, double dx) {
+  geom::PlanesFile planes;
+  planes.model = "stomach";
+  const int samples = 21;
+  planes.centerline.length = 0.02;
+  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, 0.02);
+  planes.centerline.points = geom::Points3::Zero(samples, 3);
+  planes.centerline.points.col(0).setConstant(dx);
+  planes.centerline.points.col(2) = planes.centerline.s;
+  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
+  planes.centerline.tangents.col(2).setOnes();
+  for (int k = 1; k <= 3; ++k) {
+    geom::SectionPlane p;
+    p.index = k;
+    p.name = "plane_" + std::to_string(k);
+    p.origin = Eigen::Vector3d(dx, 0, 0.005 * k);
+    p.normal = Eigen::Vector3d::UnitZ();
+    p.major_axis = Eigen::Vector3d::UnitX();
+    p.minor_axis = Eigen::Vector3d::UnitY();
+    p.semi_major = p.semi_minor = 0.005;
+    p.arc_length = 0.005 * k;
+    planes.planes.push_back(p);
+  }
+  const std::string path = (f.dir / "planes.json").string();
+  geom::write_planes_file(path, planes);
+  return path;
 }
 
 json edited(const std::function<void(json&)>& edit) {
@@ -231,6 +262,60 @@ TEST(BadInputs, GisimCheckGivesOneLineFieldErrorsAndExitCode1) {
          return write_case(f, good_case());
        },
        "tube.vtu", "arc_length", "required: a real cell array of width 1"},
+      {"grid corners beyond 1 km",
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) {
+                             j["grid"] = {{"cells", {4, 4, 4}},
+                                          {"lower", {-1e308, -1e308, -1e308}},
+                                          {"upper", {1e308, 1e308, 1e308}}};
+                           }));
+       },
+       "", "grid.lower", "in [-1000, 1000] m"},
+      {"more cells than memory",
+       [](const Files& f) {
+         return write_case(
+             f, edited([](json& j) {
+               j["grid"] = {{"cells", {4096, 4096, 4096}}, {"lower", {-0.1, -0.1, -0.1}}, {"upper", {0.1, 0.1, 0.1}}};
+             }));
+       },
+       "", "grid.cells", "GB this machine has available (MemAvailable): use fewer or larger cells"},
+      {"structure: unknown cavity layer",
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) { j["structure"]["cavity_layers"] = {"CM", "mucosa"}; }));
+       },
+       "", "structure.cavity_layers[1]", "tube.vtu: allowed: CM"},
+      {"structure: sections without cavity layers",
+       [](const Files& f) {
+         write_tube_planes(f, 0);
+         return write_case(f, edited([](json& j) {
+                             j["structure"]["sections"] = "planes.json";
+                             j["structure"]["cavity_layers"] = json::array();
+                           }));
+       },
+       "", "structure.sections", "needs structure.cavity_layers"},
+      {"structure: sections of a shifted cavity",
+       [](const Files& f) {
+         write_tube_planes(f, 0.003);
+         return write_case(f, edited([](json& j) { j["structure"]["sections"] = "planes.json"; }));
+       },
+       "planes.json", "planes[0].origin", "mm (10% of semi_minor + half the "},
+      {"structure: mesh is a symlink loop",
+       [](const Files& f) {
+         fs::create_symlink(f.dir / "loop.vtu", f.dir / "loop.vtu");
+         return write_case(f, edited([](json& j) { j["structure"]["mesh"] = "loop.vtu"; }));
+       },
+       "", "structure.mesh", "Too many levels of symbolic links"},
+      {"structure: sections name too long",
+       [](const Files& f) {
+         return write_case(f, edited([](json& j) { j["structure"]["sections"] = std::string(5000, 'a'); }));
+       },
+       "", "structure.sections", "File name too long"},
+      {"structure: materials file a symlink loop",
+       [](const Files& f) {
+         fs::create_symlink(f.dir / "m.json", f.dir / "m.json");
+         return write_case(f, edited([](json& j) { j["structure"]["materials"] = "m.json"; }));
+       },
+       "", "structure.materials", "Too many levels of symbolic links"},
   };
   for (const Row& row : rows) {
     const Files fresh = write_files();
@@ -275,5 +360,44 @@ TEST(BadInputs, HugeNormalComponentsAreADirectionNotAnOverflow) {
   EXPECT_NEAR(n[0], std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(n[1], std::sqrt(0.5), 1e-15);
   EXPECT_EQ(n[2], 0.0);
+  fs::remove_all(f.dir);
+}
+
+TEST(BadInputs, MatchingSectionsPassAndDoubtfulCasesWarnOnStderr) {
+  const Files f = write_files();
+  const std::string err = (f.dir / "stderr").string();
+  // Planes 0.4 mm off the tube's axis: within 10% of the 5 mm radius.
+  write_tube_planes(f, 0.0004);
+  const test::ToolRun ok = test::run_tool(
+      kGisim + " check " + write_case(f, edited([](json& j) { j["structure"]["sections"] = "planes.json"; })), err);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(ok.err.empty()) << ok.err;
+
+  // No activation: a stated default (a passive structure), said by check as by run.
+  const std::string passive = write_case(f, edited([](json& j) { j["structure"].erase("activation"); }));
+  const test::ToolRun p = test::run_tool(kGisim + " check " + passive, err);
+  EXPECT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(p.err, "gisim: warning: " + passive +
+                       ": structure.activation is absent: the structure stays passive (every fiber at its rest "
+                       "length, lambda = 1); name a gisim-activation file to contract it\n");
+
+  // 0.04 s in steps of 1e-300 s; and a viscous bound of 0.5 (2 mm)^2 / (6 * 1e9 m^2/s) = 3.3e-16 s.
+  const test::ToolRun tiny =
+      test::run_tool(kGisim + " check " + write_case(f, edited([](json& j) { j["time"]["dt_max"] = 1e-300; })), err);
+  EXPECT_EQ(tiny.status, 0) << tiny.err;
+  EXPECT_NE(tiny.err.find(": time.end / dt = 0.04 s / 1e-300 s = 4e+298 steps at least (dt set by time.dt_max)"),
+            std::string::npos)
+      << tiny.err;
+  const test::ToolRun viscous = test::run_tool(
+      kGisim + " check " + write_case(f, edited([](json& j) {
+                                        j["fluids"]["inside"] = {{"density", 0.001}, {"viscosity", 1e6}};
+                                        j["fluids"]["outside"] = {{"density", 0.001}, {"viscosity", 1e6}};
+                                      })),
+      err);
+  EXPECT_EQ(viscous.status, 0) << viscous.err;
+  EXPECT_NE(viscous.err.find("0.04 s / 3.33e-16 s = 1.2e+14 steps at least (dt set by the viscous bound cfl h^2 rho / "
+                             "(6 mu)), more than 1e+07"),
+            std::string::npos)
+      << viscous.err;
   fs::remove_all(f.dir);
 }
