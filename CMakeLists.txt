@@ -18,11 +18,25 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 option(GISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+# libFuzzer targets for every reader of untrusted input (tests/fuzz). The whole build is then
+# instrumented with ASan/UBSan so a finding inside any library surfaces; use its own build folder.
+option(GISIM_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
+if(GISIM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GISIM_BUILD_FUZZERS=ON needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+endif()
 
 add_subdirectory(libgeom)
 add_subdirectory(libfiber)
 add_subdirectory(libsolver)
 add_subdirectory(tools)
+
+if(GISIM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(GISIM_BUILD_TESTS)
   enable_testing()

@@ -274,8 +274,10 @@ std::map<int, Piece> fragment_and_classify(const StomachSolids& stomach, const E
       if (d == 3) inside[t].insert(solids[i]);
 
   std::map<int, Piece> pieces;
-  for (const auto& [volume, in] : inside) {
+  for (const auto& [volume, containing] : inside) {
     Piece p;
+    // A named reference, not the binding itself: C++17 lambdas cannot capture structured bindings.
+    const std::set<int>& in = containing;
     auto has = [&](int solid) { return solid > 0 && in.count(solid) > 0; };
     if (has(stomach.cavity) || has(esophagus.lumen)) {
       p.kind = Piece::fluid;

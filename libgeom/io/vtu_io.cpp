@@ -10,10 +10,16 @@
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "libgeom/io/vtk_xml_file.hpp"
@@ -31,6 +37,56 @@ const Eigen::MatrixXd* CellFields::find_real(const std::string& name) const {
     if (n == name) return &v;
   return nullptr;
 }
+
+namespace {
+
+// VTK 9.1's XML reader names the piece's PointData element when it reports a cell array it
+// cannot read (too short, unparsable), and dereferences null for a piece without one: the
+// process crashes instead of the read failing. Every piece that has CellData but no PointData
+// gets an empty one. Offsets into appended data count from the AppendedData section, which
+// starts after every piece, so they are not moved.
+std::string with_point_data_elements(std::string text) {
+  static const std::string empty_point_data = "<PointData></PointData>";
+  std::size_t end = text.find("<AppendedData");
+  if (end == std::string::npos) end = text.size();
+  for (std::size_t piece = text.find("<Piece"); piece < end;) {
+    const std::size_t next = std::min(text.find("<Piece", piece + 1), end);
+    const std::size_t cell_data = text.find("<CellData", piece);
+    if (cell_data < next && text.substr(piece, next - piece).find("<PointData") == std::string::npos) {
+      text.insert(cell_data, empty_point_data);
+      end += empty_point_data.size();
+      piece = next + empty_point_data.size();
+    } else {
+      piece = next;
+    }
+  }
+  return text;
+}
+
+// VTK 9.1 also crashes reading a PointData or CellData element that holds two arrays of one
+// name: the second replaces the first, and the reader then reads into an array that is not
+// there. Checked on the parsed XML before any data is read.
+void check_unique_array_names(vtkXMLDataElement* element, const std::string& path) {
+  if (element == nullptr) return;
+  const std::string name = element->GetName() ? element->GetName() : "";
+  const bool holds_arrays = name == "PointData" || name == "CellData" || name == "FieldData";
+  std::set<std::string> seen;
+  for (int i = 0; i < element->GetNumberOfNestedElements(); ++i) {
+    vtkXMLDataElement* nested = element->GetNestedElement(i);
+    if (holds_arrays) {
+      const char* array = nested->GetAttribute("Name");
+      if (array != nullptr && !seen.insert(array).second)
+        throw std::runtime_error(path + ": " + name + " holds two arrays named '" + array + "'");
+    }
+    check_unique_array_names(nested, path);
+  }
+}
+
+// Without "layer_names" every id up to the largest gets a generated name: a corrupt id must not
+// ask for billions of them.
+constexpr int kMaxUnnamedLayer = 65535;
+
+}  // namespace
 
 void write_vtu(const std::string& path, const TetMesh& mesh, const CellFields& fields) {
   const long m = mesh.tets.rows();
@@ -87,7 +143,14 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
     throw std::runtime_error(path + ": file does not exist or is not a regular file");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + ": not a VTK XML unstructured grid");
-  reader->SetFileName(path.c_str());
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::runtime_error(path + ": cannot read the file");
+  reader->ReadFromInputStringOn();
+  reader->SetInputString(with_point_data_elements(text.str()));
+  reader->UpdateInformation();
+  if (reader->GetXMLParser() != nullptr) check_unique_array_names(reader->GetXMLParser()->GetRootElement(), path);
   reader->Update();
   vtkUnstructuredGrid* grid = reader->GetOutput();
   if (grid == nullptr || grid->GetNumberOfCells() == 0) throw std::runtime_error(path + ": no cells");
@@ -109,6 +172,9 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
     vtkIdType npts = 0;
     const vtkIdType* ids = nullptr;
     grid->GetCellPoints(e, npts, ids);
+    if (npts != 4)
+      throw std::runtime_error(path + ": cell " + std::to_string(e) + " is a tetrahedron with " + std::to_string(npts) +
+                               " points; it needs 4");
     for (int k = 0; k < 4; ++k) mesh.tets(e, k) = static_cast<int>(ids[k]);
   }
 
@@ -140,6 +206,9 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
   auto* names = vtkStringArray::SafeDownCast(grid->GetFieldData()->GetAbstractArray("layer_names"));
   if (names != nullptr)
     for (vtkIdType i = 0; i < names->GetNumberOfValues(); ++i) mesh.region_names.push_back(names->GetValue(i));
+  else if (mesh.tet_region.maxCoeff() > kMaxUnnamedLayer)
+    throw std::runtime_error(path + ": layer id " + std::to_string(mesh.tet_region.maxCoeff()) +
+                             " without a 'layer_names' array; allowed 0.." + std::to_string(kMaxUnnamedLayer));
   else
     for (int r = 0; r <= mesh.tet_region.maxCoeff(); ++r) mesh.region_names.push_back("layer_" + std::to_string(r));
   mesh.tri_surface.resize(0);
