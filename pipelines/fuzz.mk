@@ -3,8 +3,8 @@
 #   make -C pipelines fuzz FUZZ_RUNS=200000 FUZZ_TARGETS="case msh"   longer, or only some targets
 # The fuzz build lives in its own folder: clang with libFuzzer, every gisim library compiled
 # with ASan/UBSan (-O1, so the sanitizers see the code as written). Each target runs a fixed
-# number of executions (20,000; 2,000 for the Gmsh and VTK readers, which start those libraries
-# per input; FUZZ_RUNS replaces both) from its seeds in tests/fuzz/corpus/<target>. The table
+# number of executions (20,000; 2,000 for the .msh reader, which starts Gmsh per input;
+# FUZZ_RUNS replaces both) from its seeds in tests/fuzz/corpus/<target>. The table
 # gives executions, exec/s, coverage (cov: edges, ft: features from libFuzzer's last status
 # line) and findings, whose inputs land in $(RESULTS)/fuzz/artifacts/<target>/. The target
 # fails if any target finds something.

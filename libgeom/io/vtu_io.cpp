@@ -63,22 +63,31 @@ std::string with_point_data_elements(std::string text) {
   return text;
 }
 
-// VTK 9.1 also crashes reading a PointData or CellData element that holds two arrays of one
-// name: the second replaces the first, and the reader then reads into an array that is not
-// there. Checked on the parsed XML before any data is read.
-void check_unique_array_names(vtkXMLDataElement* element, const std::string& path) {
-  if (element == nullptr) return;
+// VTK 9.1 also crashes on two arrays of one name in a PointData, CellData or FieldData element
+// (the second replaces the first, and the reader then reads into an array that is not there)
+// and on an array whose type it does not know (it creates none and uses it). Checked on the
+// parsed XML before VTK's reader sees the file.
+void check_arrays(vtkXMLDataElement* element, const std::string& path) {
+  static const std::set<std::string> types = {"Int8",  "UInt8",  "Int16",   "UInt16",  "Int32", "UInt32",
+                                              "Int64", "UInt64", "Float32", "Float64", "String"};
   const std::string name = element->GetName() ? element->GetName() : "";
   const bool holds_arrays = name == "PointData" || name == "CellData" || name == "FieldData";
   std::set<std::string> seen;
   for (int i = 0; i < element->GetNumberOfNestedElements(); ++i) {
     vtkXMLDataElement* nested = element->GetNestedElement(i);
+    const std::string kind = nested->GetName() ? nested->GetName() : "";
+    if (kind == "DataArray" || kind == "Array") {
+      const char* type = nested->GetAttribute("type");
+      if (type == nullptr || !types.count(type))
+        throw std::runtime_error(path + ": " + kind + " of type '" + (type ? type : "(none)") +
+                                 "'; allowed Int8..UInt64, Float32, Float64, String");
+    }
     if (holds_arrays) {
       const char* array = nested->GetAttribute("Name");
       if (array != nullptr && !seen.insert(array).second)
         throw std::runtime_error(path + ": " + name + " holds two arrays named '" + array + "'");
     }
-    check_unique_array_names(nested, path);
+    check_arrays(nested, path);
   }
 }
 
@@ -147,10 +156,17 @@ TetMesh read_vtu(const std::string& path, CellFields& fields) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) throw std::runtime_error(path + ": cannot read the file");
+  const std::string content = with_point_data_elements(text.str());
+  {
+    std::istringstream stream(content);
+    vtkNew<vtkXMLDataParser> parser;
+    parser->SetStream(&stream);
+    if (!parser->Parse() || parser->GetRootElement() == nullptr)
+      throw std::runtime_error(path + ": not a valid VTK XML file");
+    check_arrays(parser->GetRootElement(), path);
+  }
   reader->ReadFromInputStringOn();
-  reader->SetInputString(with_point_data_elements(text.str()));
-  reader->UpdateInformation();
-  if (reader->GetXMLParser() != nullptr) check_unique_array_names(reader->GetXMLParser()->GetRootElement(), path);
+  reader->SetInputString(content);
   reader->Update();
   vtkUnstructuredGrid* grid = reader->GetOutput();
   if (grid == nullptr || grid->GetNumberOfCells() == 0) throw std::runtime_error(path + ": no cells");

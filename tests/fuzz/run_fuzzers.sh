@@ -3,20 +3,20 @@
 # executions, exec/s, libFuzzer's coverage (cov: edges, ft: features) and the findings.
 #   run_fuzzers.sh BIN_DIR OUT_DIR [TARGET...]
 # FUZZ_RUNS, when set, replaces every target's own execution count (the table below).
-# Each target starts from its committed seeds (tests/fuzz/corpus/<name>, read only) and grows a
-# working corpus in OUT_DIR/corpus/<name>; a crashing input is saved as
-# OUT_DIR/artifacts/<name>/crash-* (or leak-, timeout-, oom-). Exits 1 when any target finds
-# something, after running them all.
+# Each target starts afresh from its committed seeds (tests/fuzz/corpus/<name>, read only), so
+# runs are comparable, and grows a working corpus in OUT_DIR/corpus/<name>; a crashing input is
+# saved as OUT_DIR/artifacts/<name>/crash-* (or leak-, timeout-, oom-). Exits 1 when any target
+# finds something, after running them all.
 set -u
 bin_dir=$1 out_dir=$2
 shift 2
 seeds_dir=$(cd "$(dirname "$0")" && pwd)/corpus
 
 # name:max_len:runs. max_len in bytes (the fluid checkpoint of the target's grid is 50,784);
-# the readers behind Gmsh and VTK start those libraries per input and run ~15 inputs/s on a
-# loaded 2-core machine, so they get fewer executions.
+# the .msh reader starts and finalises Gmsh per input, ~10 inputs/s on a loaded 2-core machine,
+# so it gets fewer executions.
 all_targets="case:4096:20000 geometry_params:8192:20000 planes_file:16384:20000 fiber_json:8192:20000
-msh:8192:2000 fiber_mesh:8192:2000 checkpoint:65536:20000 structure_checkpoint:4096:20000"
+msh:8192:2000 fiber_mesh:8192:20000 checkpoint:65536:20000 structure_checkpoint:4096:20000"
 selected=${*:-}
 
 mkdir -p "$out_dir/tmp"
@@ -30,6 +30,7 @@ for entry in $all_targets; do
   runs=${FUZZ_RUNS:-$runs}
   if [ -n "$selected" ] && ! [[ " $selected " == *" $name "* ]]; then continue; fi
   corpus=$out_dir/corpus/$name artifacts=$out_dir/artifacts/$name/ log=$out_dir/$name.log
+  rm -rf "$corpus" "$artifacts"
   mkdir -p "$corpus" "$artifacts"
   "$bin_dir/fuzz_$name" -runs="$runs" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$artifacts" "$corpus" "$seeds_dir/$name" >"$log" 2>&1

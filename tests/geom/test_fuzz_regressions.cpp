@@ -68,3 +68,9 @@ TEST(VtuFuzzRegressions, RepeatedCellArrayNameIsAnError) {
   const std::string message = read_vtu_error("regression_repeated_array_name.vtu");
   EXPECT_NE(message.find("CellData holds two arrays named 'arc_length'"), std::string::npos) << message;
 }
+
+// A FieldData array of type "SAtring": VTK 9.1 created no array and dereferenced null.
+TEST(VtuFuzzRegressions, UnknownArrayTypeIsAnError) {
+  const std::string message = read_vtu_error("regression_unknown_array_type.vtu");
+  EXPECT_NE(message.find("Array of type 'SAtring'"), std::string::npos) << message;
+}
