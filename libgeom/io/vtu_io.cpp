@@ -64,9 +64,9 @@ std::string with_point_data_elements(std::string text) {
 }
 
 // VTK 9.1 also crashes on two arrays of one name in a PointData, CellData or FieldData element
-// (the second replaces the first, and the reader then reads into an array that is not there)
-// and on an array whose type it does not know (it creates none and uses it). Checked on the
-// parsed XML before VTK's reader sees the file.
+// (the second replaces the first, and the reader then reads into an array that is not there),
+// on an array whose type it does not know (it creates none and uses it) and on an ASCII string
+// array longer than it says. Checked on the parsed XML before VTK's reader sees the file.
 void check_arrays(vtkXMLDataElement* element, const std::string& path) {
   static const std::set<std::string> types = {"Int8",  "UInt8",  "Int16",   "UInt16",  "Int32", "UInt32",
                                               "Int64", "UInt64", "Float32", "Float64", "String"};
@@ -81,6 +81,18 @@ void check_arrays(vtkXMLDataElement* element, const std::string& path) {
       if (type == nullptr || !types.count(type))
         throw std::runtime_error(path + ": " + kind + " of type '" + (type ? type : "(none)") +
                                  "'; allowed Int8..UInt64, Float32, Float64, String");
+      // An ASCII string array with more strings than NumberOfTuples makes VTK 9.1 write past the
+      // array. Each string is its character codes ended by 0.
+      const char* format = nested->GetAttribute("format");
+      if (std::string(type) == "String" && format != nullptr && std::string(format) == "ascii") {
+        std::istringstream codes(nested->GetCharacterData() ? nested->GetCharacterData() : "");
+        long strings = 0;
+        for (std::string code; codes >> code;) strings += code == "0";
+        const char* tuples = nested->GetAttribute("NumberOfTuples");
+        if (tuples == nullptr || std::to_string(strings) != tuples)
+          throw std::runtime_error(path + ": string array holds " + std::to_string(strings) +
+                                   " strings; NumberOfTuples says " + (tuples ? tuples : "(none)"));
+      }
     }
     if (holds_arrays) {
       const char* array = nested->GetAttribute("Name");

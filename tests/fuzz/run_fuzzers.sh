@@ -32,7 +32,11 @@ for entry in $all_targets; do
   corpus=$out_dir/corpus/$name artifacts=$out_dir/artifacts/$name/ log=$out_dir/$name.log
   rm -rf "$corpus" "$artifacts"
   mkdir -p "$corpus" "$artifacts"
-  "$bin_dir/fuzz_$name" -runs="$runs" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+  # Gmsh and VTK are built without frame pointers: only the slow unwinder reaches their frames,
+  # which the leak suppressions name.
+  asan=${ASAN_OPTIONS:-}
+  case $name in msh | fiber_mesh) asan=fast_unwind_on_malloc=0${asan:+:$asan} ;; esac
+  ASAN_OPTIONS=$asan "$bin_dir/fuzz_$name" -runs="$runs" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$artifacts" "$corpus" "$seeds_dir/$name" >"$log" 2>&1
   rc=$?
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -74,3 +74,9 @@ TEST(VtuFuzzRegressions, UnknownArrayTypeIsAnError) {
   const std::string message = read_vtu_error("regression_unknown_array_type.vtu");
   EXPECT_NE(message.find("Array of type 'SAtring'"), std::string::npos) << message;
 }
+
+// layer_names with NumberOfTuples="1" and two strings: VTK 9.1 wrote past the string array.
+TEST(VtuFuzzRegressions, StringArrayLongerThanItsTuplesIsAnError) {
+  const std::string message = read_vtu_error("regression_string_array_overflow.vtu");
+  EXPECT_NE(message.find("string array holds 2 strings; NumberOfTuples says 1"), std::string::npos) << message;
+}
