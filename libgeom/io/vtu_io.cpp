@@ -82,9 +82,11 @@ void check_arrays(vtkXMLDataElement* element, const std::string& path) {
         throw std::runtime_error(path + ": " + kind + " of type '" + (type ? type : "(none)") +
                                  "'; allowed Int8..UInt64, Float32, Float64, String");
       // An ASCII string array with more strings than NumberOfTuples makes VTK 9.1 write past the
-      // array. Each string is its character codes ended by 0.
+      // array; VTK reads an array of a missing or unknown format as ASCII. Each string is its
+      // character codes ended by 0.
       const char* format = nested->GetAttribute("format");
-      if (std::string(type) == "String" && format != nullptr && std::string(format) == "ascii") {
+      const bool binary = format != nullptr && (std::string(format) == "binary" || std::string(format) == "appended");
+      if (std::string(type) == "String" && !binary) {
         std::istringstream codes(nested->GetCharacterData() ? nested->GetCharacterData() : "");
         long strings = 0;
         for (std::string code; codes >> code;) strings += code == "0";

@@ -80,3 +80,9 @@ TEST(VtuFuzzRegressions, StringArrayLongerThanItsTuplesIsAnError) {
   const std::string message = read_vtu_error("regression_string_array_overflow.vtu");
   EXPECT_NE(message.find("string array holds 2 strings; NumberOfTuples says 1"), std::string::npos) << message;
 }
+
+// The same with the format attribute misspelt ("fkrmat"): VTK 9.1 reads it as ASCII.
+TEST(VtuFuzzRegressions, StringArrayOfNoFormatLongerThanItsTuplesIsAnError) {
+  const std::string message = read_vtu_error("regression_string_array_overflow_no_format.vtu");
+  EXPECT_NE(message.find("string array holds 2 strings; NumberOfTuples says 1"), std::string::npos) << message;
+}
