@@ -6,23 +6,13 @@
 #include <vector>
 
 #include "libgeom/stomach/geometry_params.hpp"
+#include "libgeom/stomach/model_kind.hpp"
 #include "libgeom/stomach/stomach_layout.hpp"
 
 namespace gisim::geom {
 
-enum class ModelKind { stomach, esophagus, combined };
-ModelKind model_kind_from_string(const std::string& name);  // "stomach" | "esophagus" | "combined"
-std::string to_string(ModelKind kind);
 /// The name of the Gmsh model build_cad adds ("gisim_stomach", ...).
 std::string gmsh_model_name(ModelKind kind);
-
-/// The esophagus tube's frame: it starts on the cavity wall at the cardia and runs upward.
-struct EsophagusFrame {
-  Eigen::Vector3d origin;     // junction point on the cavity wall (the cardia) [m]
-  Eigen::Vector3d direction;  // unit axis, away from the stomach
-  double outer_radius = 0;    // [m]
-};
-EsophagusFrame esophagus_frame(const StomachLayout& layout, const EsophagusParams& params);
 
 struct NamedEntities {
   std::string name;

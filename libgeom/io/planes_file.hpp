@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "libgeom/cad/model_cad.hpp"
+#include "libgeom/stomach/model_kind.hpp"
 #include "libgeom/mesh/tet_mesh.hpp"
 #include "libgeom/stomach/stomach_layout.hpp"
 
