@@ -1,22 +1,15 @@
 #include "libfiber/geometry/centerline_projector.hpp"
 
 #include <Eigen/Geometry>
-#include <CGAL/AABB_segment_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
 #include <vector>
 
+#include "libfiber/geometry/segment_tree.hpp"
+
 namespace gisim::fiber {
 
-namespace {
-using Kernel = CGAL::Simple_cartesian<double>;
-using Segment = Kernel::Segment_3;
-using Primitive = CGAL::AABB_segment_primitive<Kernel, std::vector<Segment>::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-}  // namespace
+using namespace segment_tree;
 
 struct CenterlineProjector::Impl {
   const geom::Centerline& centerline;

@@ -1,22 +1,17 @@
 #include "libfiber/longitudinal/longitudinal_fibers.hpp"
 
-#include <CGAL/AABB_segment_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <limits>
 #include <list>
 #include <stdexcept>
 
+#include "libfiber/geometry/segment_tree.hpp"
+
 namespace gisim::fiber {
 
+using namespace segment_tree;
+
 namespace {
-using Kernel = CGAL::Simple_cartesian<double>;
-using Segment = Kernel::Segment_3;
-using Primitive = CGAL::AABB_segment_primitive<Kernel, std::vector<Segment>::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 // One AABB tree per curve: the closest point on each curve is one exact query.
 struct CurveTree {
