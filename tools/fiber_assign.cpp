@@ -62,7 +62,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "fiber-assign: error: %s (fiber-assign --help lists the options)\n", e.what());
+    return 1;
   }
   gisim::geom::remove_staging_folders_on_signal();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);

@@ -72,8 +72,9 @@ int main(int argc, char** argv) {
                  "Which model: stomach (Example 1), esophagus, or combined (joined at the cardia)")
       ->check(CLI::IsMember({"stomach", "esophagus", "combined"}))
       ->capture_default_str();
-  app.add_option("--mesh-size", opt.mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size")
-      ->check(CLI::PositiveNumber);
+  // Range-checked with mesh.size's own range and message, as an override.
+  CLI::Option* mesh_size =
+      app.add_option("--mesh-size", opt.mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size");
   app.add_option("--set-file", opt.set_file,
                  "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
       ->check(CLI::ExistingFile);
@@ -91,7 +92,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;  // --help is success; any other parse error is bad input
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "stomach-geom: error: %s (stomach-geom --help lists the options)\n", e.what());
+    return 1;
   }
   remove_staging_folders_on_signal();
 
@@ -100,7 +103,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> overrides;
     if (!opt.set_file.empty()) overrides = overrides_from_file(opt.set_file);
     overrides.insert(overrides.end(), opt.overrides.begin(), opt.overrides.end());
-    if (opt.mesh_size > 0) overrides.push_back("mesh.size=" + std::to_string(opt.mesh_size));
+    if (mesh_size->count() > 0) overrides.push_back("mesh.size=" + nlohmann::json(opt.mesh_size).dump());
     const GeometryParams params = read_geometry_params(opt.params, overrides);
     const ModelKind kind = model_kind_from_string(opt.model);
     if (app.count("--name") > 0) check_plain_name(opt.name);
