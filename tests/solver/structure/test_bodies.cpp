@@ -32,41 +32,8 @@ constexpr double kOffset = 0.0105;  // tube axis at x = +-10.5 mm (7 cells of 1.
 // The tube of test_run, its axis moved to x = sign * kOffset; sign -1 is the half turn of the
 // sign +1 tube about the z axis (x, y -> -x, -y), node for node.
 void write_tube(const std::string& name, double sign) {
-  test::Tube t = test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
-  const geom::Points3 c = test::centroids(t.s.mesh);
-  for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
-  t.s.mesh.nodes.col(0).array() += kOffset;
-  t.s.mesh.nodes.leftCols(2) *= sign;
-  t.s.fiber.leftCols(2) *= sign;
-  const Eigen::Index m = t.s.mesh.tets.rows();
-  fiber::write_fiber_mesh((kDir / (name + ".vtu")).string(),
-                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
-                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
-  // Section planes 1..4 normal to the tube's axis; plane 4 lies in the band, plane 1 5.5 mm away.
-  geom::PlanesFile planes;
-  planes.model = "stomach";
-  const int samples = 21;
-  planes.centerline.length = t.L;
-  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
-  planes.centerline.points = geom::Points3::Zero(samples, 3);
-  planes.centerline.points.col(0).setConstant(sign * kOffset);
-  planes.centerline.points.col(2) = planes.centerline.s;
-  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
-  planes.centerline.tangents.col(2).setOnes();
-  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
-  for (int k = 0; k < 4; ++k) {
-    geom::SectionPlane p;
-    p.index = k + 1;
-    p.name = "plane_" + std::to_string(k + 1);
-    p.origin = Eigen::Vector3d(sign * kOffset, 0, z[k]);
-    p.normal = Eigen::Vector3d::UnitZ();
-    p.major_axis = Eigen::Vector3d(sign, 0, 0);
-    p.minor_axis = Eigen::Vector3d(0, sign, 0);
-    p.semi_major = p.semi_minor = 0.005;
-    p.arc_length = z[k];
-    planes.planes.push_back(p);
-  }
-  geom::write_planes_file((kDir / (name + "_planes.json")).string(), planes);
+  const test::Tube t = test::write_banded_tube((kDir / (name + ".vtu")).string(), 8, kOffset, sign);
+  test::write_tube_planes((kDir / (name + "_planes.json")).string(), t, kOffset, sign);
 }
 
 Case two_tube_case() {

@@ -31,13 +31,7 @@ const fs::path kDir = fs::temp_directory_path() / ("gisim_checkpoint_test_" + st
 
 Case tube_case() {
   fs::create_directories(kDir);
-  test::Tube t = test::make_tube(0.005, 0.007, 0.02, 1, 12, 6);
-  const geom::Points3 c = test::centroids(t.s.mesh);
-  for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
-  const Eigen::Index m = t.s.mesh.tets.rows();
-  fiber::write_fiber_mesh((kDir / "tube.vtu").string(),
-                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
-                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  test::write_banded_tube((kDir / "tube.vtu").string(), 6);
   // The ramp spans the whole run: lambda changes in every step.
   std::ofstream(kDir / "activation.json") << R"({"format": "gisim-activation", "version": 1, "planes": [
     {"plane": 4, "law": "ramp", "times": [0.0, 0.05], "lambda": [1.0, 0.7]}]})";

@@ -31,37 +31,8 @@ const fs::path kDir = fs::temp_directory_path() / "gisim_structure_run_test";
 nlohmann::json write_tube_case() {
   fs::remove_all(kDir);
   fs::create_directories(kDir);
-  test::Tube t = test::make_tube(0.005, 0.007, 0.02, 1, 12, 8);
-  const geom::Points3 c = test::centroids(t.s.mesh);
-  for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
-  const Eigen::Index m = t.s.mesh.tets.rows();
-  fiber::write_fiber_mesh((kDir / "tube.vtu").string(),
-                          fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
-                                           Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
-  // Section planes 1..4 normal to the tube's axis; plane 4 lies in the band, plane 1 5.5 mm away.
-  geom::PlanesFile planes;
-  planes.model = "stomach";
-  const int samples = 21;
-  planes.centerline.length = t.L;
-  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
-  planes.centerline.points = geom::Points3::Zero(samples, 3);
-  planes.centerline.points.col(2) = planes.centerline.s;
-  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
-  planes.centerline.tangents.col(2).setOnes();
-  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
-  for (int k = 0; k < 4; ++k) {
-    geom::SectionPlane p;
-    p.index = k + 1;
-    p.name = "plane_" + std::to_string(k + 1);
-    p.origin = Eigen::Vector3d(0, 0, z[k]);
-    p.normal = Eigen::Vector3d::UnitZ();
-    p.major_axis = Eigen::Vector3d::UnitX();
-    p.minor_axis = Eigen::Vector3d::UnitY();
-    p.semi_major = p.semi_minor = t.A;
-    p.arc_length = z[k];
-    planes.planes.push_back(p);
-  }
-  geom::write_planes_file((kDir / "planes.json").string(), planes);
+  const test::Tube t = test::write_banded_tube((kDir / "tube.vtu").string(), 8);
+  test::write_tube_planes((kDir / "planes.json").string(), t);
   std::ofstream(kDir / "activation.json") << R"({"format": "gisim-activation", "version": 1, "planes": [
     {"plane": 4, "law": "ramp", "times": [0.0, 0.02], "lambda": [1.0, 0.7]}]})";
   return nlohmann::json::parse(R"({

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "libfiber/io/fiber_mesh_file.hpp"
+#include "libgeom/io/planes_file.hpp"
 #include "libsolver/structure/structure_mesh.hpp"
 
 namespace gisim::solver::test {
@@ -85,6 +87,52 @@ inline geom::Points3 centroids(const geom::TetMesh& m) {
   for (Eigen::Index e = 0; e < m.tets.rows(); ++e)
     for (int a = 0; a < 4; ++a) c.row(e) += 0.25 * m.nodes.row(m.tets(e, a));
   return c;
+}
+
+/// The tube of the run tests, A = 5 mm, B = 7 mm, L = 20 mm, one layer through the wall, 12 around
+/// and nz along, with activation plane 4 on the band 7 < z < 13 mm, its axis moved to x = x0 and
+/// then turned half a turn about z when sign = -1 (x, y -> -x, -y, node for node). Written to
+/// `path` as a fiber .vtu through libfiber's writer.
+inline Tube write_banded_tube(const std::string& path, int nz, double x0 = 0, double sign = 1) {
+  Tube t = make_tube(0.005, 0.007, 0.02, 1, 12, nz);
+  const geom::Points3 c = centroids(t.s.mesh);
+  for (Eigen::Index e = 0; e < c.rows(); ++e) t.s.activation_plane(e) = c(e, 2) > 0.007 && c(e, 2) < 0.013 ? 4 : 0;
+  t.s.mesh.nodes.col(0).array() += x0;
+  t.s.mesh.nodes.leftCols(2) *= sign;
+  t.s.fiber.leftCols(2) *= sign;
+  const Eigen::Index m = t.s.mesh.tets.rows();
+  fiber::write_fiber_mesh(path, fiber::FiberMesh{t.s.mesh, t.s.fiber, t.s.fiber_kind, t.s.activation_plane,
+                                                 Eigen::VectorXd::Zero(m), Eigen::VectorXd::Zero(m)});
+  return t;
+}
+
+/// Section planes 1..4 of that tube, normal to its axis at z = 1.5, 4, 7 and 10.1 mm (plane 4
+/// in the band, plane 1 5.5 mm from it), moved and turned like the tube, written as planes.json.
+inline void write_tube_planes(const std::string& path, const Tube& t, double x0 = 0, double sign = 1) {
+  geom::PlanesFile planes;
+  planes.model = "stomach";
+  const int samples = 21;
+  planes.centerline.length = t.L;
+  planes.centerline.s = Eigen::VectorXd::LinSpaced(samples, 0, t.L);
+  planes.centerline.points = geom::Points3::Zero(samples, 3);
+  planes.centerline.points.col(0).setConstant(sign * x0);
+  planes.centerline.points.col(2) = planes.centerline.s;
+  planes.centerline.tangents = geom::Points3::Zero(samples, 3);
+  planes.centerline.tangents.col(2).setOnes();
+  const double z[4] = {0.0015, 0.004, 0.007, 0.0101};
+  for (int k = 0; k < 4; ++k) {
+    geom::SectionPlane p;
+    p.index = k + 1;
+    p.name = "plane_" + std::to_string(k + 1);
+    p.origin = Eigen::Vector3d(sign * x0, 0, z[k]);
+    p.normal = Eigen::Vector3d::UnitZ();
+    p.major_axis = Eigen::Vector3d(sign, 0, 0);
+    p.minor_axis = Eigen::Vector3d(0, sign, 0);
+    p.semi_major = p.semi_minor = t.A;
+    p.arc_length = z[k];
+    planes.planes.push_back(p);
+  }
+  geom::write_planes_file(path, planes);
 }
 
 }  // namespace gisim::solver::test
