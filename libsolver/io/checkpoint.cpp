@@ -1,6 +1,7 @@
 #include "libsolver/io/checkpoint.hpp"
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -69,20 +70,32 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
                                "x" + std::to_string(hd.n[2]) + ") does not match the case grid");
   if (hd.values_per_field != std::int64_t(grid.size()))
     throw std::runtime_error(path + ": checkpoint field size mismatch");
+  if (!std::isfinite(hd.time) || !std::isfinite(hd.previous_dt))
+    throw std::runtime_error(path + ": checkpoint time or previous time step is not finite");
   s.time = hd.time;
   s.step = hd.step;
   s.has_previous_velocity = hd.has_previous_velocity != 0;
   s.previous_dt = hd.previous_dt;
-  auto get = [&](Field& f) {
+  // A NaN restored into the state would only surface steps later as a diverged solve.
+  auto get = [&](Field& f, const char* name) {
     f.resize(grid.size());
     in.read(reinterpret_cast<char*>(f.data()), std::streamsize(f.size() * sizeof(double)));
+    if (!in) throw std::runtime_error(path + ": checkpoint is truncated (in field " + name + ")");
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (!std::isfinite(f.data()[i]))
+        throw std::runtime_error(path + ": checkpoint field " + name + " value " + std::to_string(i) +
+                                 " is not finite (only finite values are allowed)");
   };
-  for (int c = 0; c < 3; ++c) get(s.velocity.c[c]);
-  for (int c = 0; c < 3; ++c) get(s.previous_velocity.c[c]);
-  get(s.pressure);
-  get(s.level_set);
-  get(s.pressure_increment);
-  if (!in) throw std::runtime_error(path + ": checkpoint is truncated");
+  const char* velocity[3] = {"velocity.x", "velocity.y", "velocity.z"};
+  const char* previous[3] = {"previous_velocity.x", "previous_velocity.y", "previous_velocity.z"};
+  for (int c = 0; c < 3; ++c) get(s.velocity.c[c], velocity[c]);
+  for (int c = 0; c < 3; ++c) get(s.previous_velocity.c[c], previous[c]);
+  get(s.pressure, "pressure");
+  get(s.level_set, "level_set");
+  get(s.pressure_increment, "pressure_increment");
+  if (in.peek() != std::char_traits<char>::eof())
+    throw std::runtime_error(
+        path + ": checkpoint has trailing bytes after its last field (a file of another grid or a corrupt copy)");
 }
 
 namespace fs = std::filesystem;

@@ -239,6 +239,41 @@ TEST(Restart, LibraryRestartIsBitForBit) {
   fs::remove_all(dir);
 }
 
+// A checkpoint with a byte appended or a NaN in its last value is refused, not restored.
+TEST(Restart, CheckpointWithTrailingBytesOrNaNIsRefused) {
+  Case c = parse_case(small_case(), "case.json");
+  FlowSolver solver(c.flow), restored(c.flow);
+  set_initial_state(c, solver);
+  const fs::path dir = scratch("restart_corrupt");
+  const std::string ck = (dir / "ck.bin").string();
+  auto message_of_read = [&] {
+    try {
+      read_checkpoint(ck, c.flow.grid, restored.state());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  write_checkpoint(ck, c.flow.grid, solver.state());
+  EXPECT_EQ(message_of_read(), "");
+  const auto size = fs::file_size(ck);
+  std::ofstream(ck, std::ios::binary | std::ios::app) << 'x';
+  EXPECT_EQ(message_of_read(),
+            ck + ": checkpoint has trailing bytes after its last field (a file of another grid or a corrupt copy)");
+  fs::resize_file(ck, size);
+  EXPECT_EQ(message_of_read(), "");
+  {
+    std::fstream f(ck, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(std::streamoff(size - sizeof(double)));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    f.write(reinterpret_cast<const char*>(&nan), sizeof nan);
+  }
+  EXPECT_EQ(message_of_read(), ck + ": checkpoint field pressure_increment value " +
+                                   std::to_string(c.flow.grid.size() - 1) +
+                                   " is not finite (only finite values are allowed)");
+  fs::remove_all(dir);
+}
+
 TEST(Restart, CliRestartMatchesUninterruptedRun) {
   const fs::path dir = scratch("restart_cli");
   json full = small_case(), part = small_case();
