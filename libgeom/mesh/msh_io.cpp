@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "libgeom/cad/gmsh_session.hpp"
+#include "libgeom/mesh/msh_precheck.hpp"
 
 namespace gisim::geom {
 
@@ -39,6 +40,7 @@ TetMesh read_msh(const std::string& path) {
     throw std::runtime_error(
         path + ": mesh file does not exist or is not a regular file" +
         (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : std::string()));
+  precheck_msh(path);  // Gmsh's parser crashes on some malformed files without an error
   GmshSession session(0);
   gmsh_call(path, [&] { gmsh::open(path); });
   return tet_mesh_of_current_model(path);

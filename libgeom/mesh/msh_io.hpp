@@ -1,5 +1,5 @@
 #pragma once
-// Reading Gmsh .msh files (any version Gmsh reads; gisim writes 4.1) into a TetMesh.
+// Reading Gmsh .msh files (ASCII MSH 4.1, as gisim writes, or 2.2) into a TetMesh.
 
 #include <string>
 
@@ -11,7 +11,8 @@ namespace gisim::geom {
 /// triangles of every named 2D physical group (the surfaces) of a .msh file.
 /// Nodes are renumbered 0..N-1 in the file's node order; tets are reoriented to positive volume.
 /// The result passes validate_tet_mesh. Throws std::runtime_error naming the file on failure
-/// (missing file, no named 3D groups, non-tetrahedral volume elements, bad indices).
+/// (missing file, a file precheck_msh refuses, no named 3D groups, non-tetrahedral volume
+/// elements, bad indices).
 /// Must not be called while another GmshSession is alive.
 TetMesh read_msh(const std::string& path);
 
