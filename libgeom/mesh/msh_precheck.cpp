@@ -67,10 +67,28 @@ class Reader {
     if (pos_ >= text_.size()) fail(line_, std::string("file ends where ") + expected + " was expected");
     token_line_ = line_;
     const std::size_t start = pos_;
+    at_line_start_ = start == 0 || text_[start - 1] == '\n';
     while (pos_ < text_.size() && !is_space(text_[pos_])) ++pos_;
     return std::string_view(text_).substr(start, pos_ - start);
   }
   long token_line() const { return token_line_; }
+
+  // Gmsh reads section markers, the format line and physical names a line at a time (the rest
+  // with fscanf): there, what the line holds must be all it holds.
+  void end_of_line(const std::string& what) {
+    const std::string_view rest = rest_of_line();
+    if (!rest.empty()) fail(token_line_, "'" + std::string(rest) + "' after " + what + " (nothing else on its line)");
+  }
+  std::string_view marker(const char* expected) {
+    const std::string_view t = token(expected);
+    alone_on_line(t);
+    return t;
+  }
+  void alone_on_line(std::string_view marker) {
+    if (!at_line_start_)
+      fail(token_line_, "section marker " + std::string(marker) + " does not start its line (markers start a line)");
+    end_of_line(std::string(marker));
+  }
 
   // What is left of the current line, trimmed.
   std::string_view rest_of_line() {
@@ -114,11 +132,12 @@ class Reader {
     return v;
   }
 
-  void expect(std::string_view marker) {
-    const std::string_view t = token(std::string(marker).c_str());
-    if (t != marker)
-      fail(token_line_, "'" + std::string(t) + "' where " + std::string(marker) +
-                            " was expected (the section's counts " + "must match its contents)");
+  void expect(std::string_view expected) {
+    const std::string_view t = token(std::string(expected).c_str());
+    if (t != expected)
+      fail(token_line_, "'" + std::string(t) + "' where " + std::string(expected) +
+                            " was expected (the section's counts must match its contents)");
+    alone_on_line(t);
   }
 
  private:
@@ -133,6 +152,7 @@ class Reader {
   std::string path_, text_;
   std::size_t pos_ = 0;
   long line_ = 1, token_line_ = 1;
+  bool at_line_start_ = true;
 };
 
 // Node tags present, as a bitmap indexed by tag (tags are bounded by the file size).
@@ -155,12 +175,12 @@ class Checker {
   Checker(Reader& r) : r_(r), max_tag_(static_cast<long long>(r.remaining())) {}
 
   void run() {
-    const std::string_view first = r_.token("$MeshFormat");
+    const std::string_view first = r_.marker("$MeshFormat");
     if (first != "$MeshFormat") r_.fail(r_.token_line(), "the file does not start with $MeshFormat (a Gmsh .msh file)");
     mesh_format();
     std::set<std::string> done{"$MeshFormat"};
     while (!r_.at_end()) {
-      const std::string section(r_.token("a section"));
+      const std::string section(r_.marker("a section"));
       const long line = r_.token_line();
       if (done.count(section)) r_.fail(line, section + " appears twice (each section once)");
       if (section == "$PhysicalNames") {
@@ -193,14 +213,19 @@ class Checker {
     if (r_.integer("the file type", 0, 1) != 0)
       r_.fail(r_.token_line(), "a binary .msh file (ASCII MSH 4.1 or 2.2 allowed)");
     if (r_.integer("the data size", 8, 8) != 8) r_.fail(r_.token_line(), "data size (8 allowed)");
+    r_.end_of_line("the format version, file type and data size");
     r_.expect("$EndMeshFormat");
   }
 
   void physical_names() {
     const long long n = r_.count("the physical name count");
+    r_.end_of_line("the physical name count");
     for (long long i = 0; i < n; ++i) {
       r_.integer("the physical dimension", 0, 3);
+      const long long line = r_.token_line();
       r_.integer("the physical tag", 1, kMaxInt);
+      if (r_.token_line() != line)
+        r_.fail(line, "a physical name's dimension, tag and name are on different lines (one line each)");
       const std::string_view name = r_.rest_of_line();
       if (name.size() < 2 || name.front() != '"' || name.back() != '"')
         r_.fail(r_.token_line(), "physical name " + std::string(name) + " is not a quoted name");

@@ -73,6 +73,14 @@ TEST(MshPrecheck, V22NodeTagZeroIsRefused) {
   EXPECT_EQ(precheck_error(f), f + ": line 9: the node tag 0 is out of range (1..129 allowed)");
 }
 
+// Gmsh reads a marker's line whole and the counts after it with fscanf: "$Nodes 3" made it read
+// the next line's "5 1 5" and the following "2" as the header, then free an array it never
+// allocated (found by fuzz_msh with the check above in place).
+TEST(MshPrecheck, SectionMarkerSharingItsLineIsRefused) {
+  const std::string f = kMshSeeds + "regression_marker_line_with_count.msh";
+  EXPECT_EQ(precheck_error(f), f + ": line 16: '3' after $Nodes (nothing else on its line)");
+}
+
 TEST(MshPrecheck, ElementNamingAMissingNodeIsRefused) {
   const std::string f = edited_seed("missing_node", "2 1 2 3 4\n", "2 1 2 3 7\n");
   EXPECT_EQ(precheck_error(f), f + ": line 37: element 2 names node 7, which is not in $Nodes (nodes of $Nodes only)");
