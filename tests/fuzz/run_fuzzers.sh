@@ -13,10 +13,10 @@ shift 2
 seeds_dir=$(cd "$(dirname "$0")" && pwd)/corpus
 
 # name:max_len:runs. max_len in bytes (the fluid checkpoint of the target's grid is 50,784);
-# the .msh reader starts and finalises Gmsh per input, ~10 inputs/s on a loaded 2-core machine,
-# so it gets fewer executions.
+# the .msh reader starts Gmsh only for inputs our own pre-check accepts (about 400 inputs/s on a
+# loaded 2-core machine, against 10/s when every input reached Gmsh).
 all_targets="case:4096:20000 geometry_params:8192:20000 planes_file:16384:20000 fiber_json:8192:20000
-msh:8192:2000 fiber_mesh:8192:20000 checkpoint:65536:20000 structure_checkpoint:4096:20000"
+msh:8192:20000 fiber_mesh:8192:20000 checkpoint:65536:20000 structure_checkpoint:4096:20000"
 selected=${*:-}
 
 mkdir -p "$out_dir/tmp"
