@@ -53,7 +53,7 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
     std::vector<double> coords, parametric;
     gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
     if (coords.size() != 3 * node_tags.size())
-      throw std::runtime_error("node coordinate count does not match node count");
+      throw std::runtime_error(source + ": node coordinate count does not match node count");
     std::unordered_map<std::size_t, int> index_of_tag;
     index_of_tag.reserve(node_tags.size());
     mesh.nodes.resize(static_cast<long>(node_tags.size()), 3);
@@ -64,12 +64,12 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
     auto node_index = [&](std::size_t tag) {
       auto it = index_of_tag.find(tag);
       if (it == index_of_tag.end())
-        throw std::runtime_error("element references unknown node tag " + std::to_string(tag));
+        throw std::runtime_error(source + ": element references unknown node tag " + std::to_string(tag));
       return it->second;
     };
 
     const auto volumes = named_groups(3);
-    if (volumes.empty()) throw std::runtime_error("no named 3D physical groups (mesh regions)");
+    if (volumes.empty()) throw std::runtime_error(source + ": no named 3D physical groups (mesh regions)");
     std::vector<std::array<int, 4>> tets;
     std::vector<int> tet_region;
     std::unordered_map<std::size_t, bool> seen_tet;
@@ -81,8 +81,8 @@ TetMesh tet_mesh_of_current_model(const std::string& source) {
         gmsh::model::mesh::getElements(types, tags, nodes, 3, entity);
         for (std::size_t t = 0; t < types.size(); ++t) {
           if (types[t] != 4)
-            throw std::runtime_error("region '" + volumes[r].name + "' holds element type " + std::to_string(types[t]) +
-                                     "; only linear tetrahedra (4) are allowed");
+            throw std::runtime_error(source + ": region '" + volumes[r].name + "' holds element type " +
+                                     std::to_string(types[t]) + "; only linear tetrahedra (4) are allowed");
           for (std::size_t e = 0; e < tags[t].size(); ++e) {
             if (seen_tet.count(tags[t][e])) continue;  // an entity in two groups: first name wins
             seen_tet[tags[t][e]] = true;
