@@ -2,10 +2,25 @@
 // Small helpers shared by the solver tests.
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "libsolver/fluid/flow_solver.hpp"
 
 namespace gisim::solver::test {
+
+/// A small case file (8 x 8 x 16 cells, a heavy drop in a closed box) running `max_steps`
+/// steps, for the case-file, restart and run-safety tests.
+inline nlohmann::json small_drop_case(long max_steps) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "grid": {"cells": [8, 8, 16], "lower": [0, 0, 0], "upper": [0.01, 0.01, 0.02]},
+    "fluids": {"inside": {"density": 1500, "viscosity": 3e-3}, "outside": {"density": 1000, "viscosity": 1e-3}},
+    "initial": {"shape": {"type": "sphere", "center": [0.005, 0.005, 0.013], "radius": 0.003}},
+    "time": {"end": 1.0, "dt_max": 0.002},
+    "output": {"interval": 0.01}
+  })");
+  j["time"]["max_steps"] = max_steps;
+  return j;
+}
 
 /// Parameters of an all-periodic box [0, L]^3 with n cells per direction (nz may differ)
 /// and a single fluid (both phases identical) unless changed by the caller.

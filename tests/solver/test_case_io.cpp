@@ -16,6 +16,7 @@
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/checkpoint.hpp"
 #include "libsolver/run/simulation.hpp"
+#include "support.hpp"
 
 using namespace gisim;
 using namespace gisim::solver;
@@ -26,15 +27,7 @@ namespace {
 
 const std::string kGisim = std::string(GISIM_TOOLS_DIR) + "/gisim";
 
-json small_case() {
-  return json::parse(R"({
-    "grid": {"cells": [8, 8, 16], "lower": [0, 0, 0], "upper": [0.01, 0.01, 0.02]},
-    "fluids": {"inside": {"density": 1500, "viscosity": 3e-3}, "outside": {"density": 1000, "viscosity": 1e-3}},
-    "initial": {"shape": {"type": "sphere", "center": [0.005, 0.005, 0.013], "radius": 0.003}},
-    "time": {"end": 1.0, "dt_max": 0.002, "max_steps": 12},
-    "output": {"interval": 0.01}
-  })");
-}
+json small_case() { return test::small_drop_case(12); }
 
 std::string error_of(const json& j) {
   try {
