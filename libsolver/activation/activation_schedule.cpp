@@ -1,6 +1,7 @@
 #include "libsolver/activation/activation_schedule.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -40,9 +41,22 @@ void check_plane(const PlaneActivation& p) {
 
 }  // namespace
 
-ActivationSchedule::ActivationSchedule(std::vector<PlaneActivation> planes, double sigma)
-    : planes_(std::move(planes)), index_of_plane_(fiber::kMaxActivationPlane + 1, -1), sigma_(sigma) {
-  if (!(sigma > 0 && std::isfinite(sigma))) throw std::invalid_argument("activation schedule: sigma must be positive");
+double GaussianWidth::effective_sigma() const {
+  if (reading == GaussianReading::Literal) return sigma;
+  return 1 / (2 * std::sqrt(2 * std::log(1 / edge_fraction)));
+}
+
+std::string to_string(GaussianReading reading) { return reading == GaussianReading::Window ? "window" : "literal"; }
+
+ActivationSchedule::ActivationSchedule(std::vector<PlaneActivation> planes, GaussianWidth width)
+    : planes_(std::move(planes)),
+      index_of_plane_(fiber::kMaxActivationPlane + 1, -1),
+      width_(width),
+      sigma_(width.effective_sigma()) {
+  if (width.reading == GaussianReading::Window && !(width.edge_fraction > 0 && width.edge_fraction <= 0.5))
+    throw std::invalid_argument("activation schedule: edge_fraction must lie in (0, 0.5]");
+  if (!(sigma_ > 0 && std::isfinite(sigma_)))
+    throw std::invalid_argument("activation schedule: sigma must be positive");
   for (std::size_t i = 0; i < planes_.size(); ++i) {
     check_plane(planes_[i]);
     int& slot = index_of_plane_[static_cast<std::size_t>(planes_[i].plane)];
@@ -56,7 +70,13 @@ ActivationSchedule ActivationSchedule::from_json(core::JsonReader root) {
   using core::between;
   root.choice("format", {"gisim-activation"});
   root.integer("version", 1, 1, 1);
-  const double sigma = root.number("sigma", ActivationSchedule().sigma(), between(1e-3, 1e3));
+  GaussianWidth width;
+  if (root.choice("reading", "window", {"window", "literal"}) == "literal") {
+    width.reading = GaussianReading::Literal;
+    width.sigma = root.number("sigma", width.sigma, between(1e-3, 1e3));
+  } else {
+    width.edge_fraction = root.number("edge_fraction", width.edge_fraction, between(1e-12, 0.5));
+  }
   std::vector<PlaneActivation> planes;
   for (core::JsonReader& f : root.objects("planes", 0, fiber::kMaxActivationPlane)) {
     PlaneActivation p;
@@ -89,7 +109,7 @@ ActivationSchedule ActivationSchedule::from_json(core::JsonReader root) {
     planes.push_back(std::move(p));
   }
   root.finish();
-  return ActivationSchedule(std::move(planes), sigma);
+  return ActivationSchedule(std::move(planes), width);
 }
 
 ActivationSchedule ActivationSchedule::load(const std::string& path) {
@@ -117,7 +137,13 @@ nlohmann::json ActivationSchedule::to_json() const {
     }
     list.push_back(e);
   }
-  return {{"format", "gisim-activation"}, {"version", 1}, {"sigma", sigma_}, {"planes", list}};
+  nlohmann::json j{{"format", "gisim-activation"}, {"version", 1}, {"reading", to_string(width_.reading)}};
+  if (width_.reading == GaussianReading::Literal)
+    j["sigma"] = width_.sigma;
+  else
+    j["edge_fraction"] = width_.edge_fraction;
+  j["planes"] = list;
+  return j;
 }
 
 const PlaneActivation* ActivationSchedule::find(int plane) const {
@@ -158,19 +184,61 @@ double ActivationSchedule::rest_length(int plane, double t) const {
   return (1 - w) * p->lambda[k] + w * p->lambda[k + 1];
 }
 
-void ActivationSchedule::element_rest_lengths(const Eigen::VectorXi& activation_plane, double t,
-                                              Eigen::VectorXd& lambda) const {
-  // One value per plane, then a lookup per element: the schedule costs O(planes), not O(M).
-  std::vector<double> by_plane(index_of_plane_.size(), 1.0);
-  for (const auto& p : planes_) by_plane[static_cast<std::size_t>(p.plane)] = rest_length(p.plane, t);
-  lambda.resize(activation_plane.size());
+double ActivationSchedule::rest_length_rate(int plane, double t) const {
+  const PlaneActivation* p = find(plane);
+  if (!p) return 0;
+  switch (p->law) {
+    case ActivationLaw::Inactive:
+      return 0;
+    case ActivationLaw::Gaussian: {
+      const double width = p->t_b - p->t_a;
+      const double z = (t - 0.5 * (p->t_a + p->t_b)) / width;
+      return contraction(plane, t) * z / (sigma_ * sigma_ * width);  // -dr/dt
+    }
+    case ActivationLaw::Hold: {
+      const double span = p->t_hold - p->t_a;
+      const double s = (t - p->t_a) / span;
+      if (s <= 0 || s >= 1) return 0;
+      return -p->r_max * 6 * s * (1 - s) / span;
+    }
+    case ActivationLaw::Ramp: {
+      const auto& T = p->times;
+      if (t <= T.front() || t >= T.back()) return 0;
+      const std::size_t k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+      return (p->lambda[k + 1] - p->lambda[k]) / (T[k + 1] - T[k]);
+    }
+  }
+  return 0;
+}
+
+template <class PerPlane>
+void ActivationSchedule::per_element(const Eigen::VectorXi& activation_plane, double empty, PerPlane value,
+                                     Eigen::VectorXd& out) const {
+  // One value per plane, then a lookup per element: the schedule costs O(planes), not O(M), and
+  // allocates nothing (it runs every step).
+  std::array<double, fiber::kMaxActivationPlane + 1> by_plane;
+  by_plane.fill(empty);
+  for (const auto& p : planes_) by_plane[static_cast<std::size_t>(p.plane)] = value(p.plane);
+  out.resize(activation_plane.size());
   for (Eigen::Index e = 0; e < activation_plane.size(); ++e) {
     const int plane = activation_plane(e);
     if (plane < 0 || plane >= static_cast<int>(by_plane.size()))
       throw std::invalid_argument("element_rest_lengths: element " + std::to_string(e) + " has activation plane " +
                                   std::to_string(plane));
-    lambda(e) = by_plane[static_cast<std::size_t>(plane)];
+    out(e) = by_plane[static_cast<std::size_t>(plane)];
   }
+}
+
+void ActivationSchedule::element_rest_lengths(const Eigen::VectorXi& activation_plane, double t,
+                                              Eigen::VectorXd& lambda) const {
+  per_element(
+      activation_plane, 1.0, [&](int plane) { return rest_length(plane, t); }, lambda);
+}
+
+void ActivationSchedule::element_rest_length_rates(const Eigen::VectorXi& activation_plane, double t,
+                                                   Eigen::VectorXd& rate) const {
+  per_element(
+      activation_plane, 0.0, [&](int plane) { return rest_length_rate(plane, t); }, rate);
 }
 
 }  // namespace gisim::solver

@@ -69,9 +69,9 @@ FlowSolver::FlowSolver(const FlowParameters& parameters)
   state_.pressure = make_field(g);
   state_.level_set = make_field(g, 1.0);
   body_force_.resize(g);
-  for (FaceField* f : {&rho0_, &rho_, &u_stage_, &rhs_rho_, &rhs_m_, &advect_}) f->resize(g);
+  for (FaceField* f : {&rho0_, &rho_, &u_stage_, &rhs_rho_, &rhs_m_, &advect_, &viscous_force_}) f->resize(g);
   state_.pressure_increment = make_field(g);
-  for (Field* f : {&phi0_, &phi_rhs_, &mu_, &div_, &flux_a_, &flux_b_}) *f = make_field(g);
+  for (Field* f : {&phi0_, &phi_rhs_, &mu_, &div_, &flux_a_, &flux_b_, &diagnostic_mu_}) *f = make_field(g);
   poisson_ = std::make_unique<PoissonSolver>(g, par_.boundaries);
 }
 
@@ -359,6 +359,27 @@ void FlowSolver::reinitialise_level_set() {
   reinitialise(par_.grid, par_.boundaries, state_.level_set, phi0_, cap);
 }
 
+double FlowSolver::viscous_power() const {
+  const Grid& g = par_.grid;
+  cell_viscosity(state_.level_set, diagnostic_mu_);
+  for (Field& f : viscous_force_.c) std::fill(f.begin(), f.end(), 0.0);
+  add_viscous_force(g, unknowns_, state_.velocity, diagnostic_mu_, viscous_force_);
+  double power = 0;
+  for (int c = 0; c < 3; ++c) {
+    const FaceBox& b = unknowns_[c];
+    const Field& u = state_.velocity.c[c];
+    const Field& f = viscous_force_.c[c];
+#pragma omp parallel for schedule(static) reduction(+ : power) if (g.threaded())
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+          const std::ptrdiff_t at = g.index(i, j, k);
+          power += u[at] * f[at];
+        }
+  }
+  return power * g.cell_volume();
+}
+
 Diagnostics FlowSolver::diagnostics() const {
   const Grid& g = par_.grid;
   Diagnostics d;
@@ -383,6 +404,7 @@ Diagnostics FlowSolver::diagnostics() const {
   d.kinetic_energy = ke * g.cell_volume();
   d.max_speed = vmax;
   d.max_divergence = max_divergence(state_.velocity);
+  d.viscous_power = viscous_power();
   d.phases = phase_measures(g, state_.level_set, eps);
   return d;
 }

@@ -64,9 +64,12 @@ struct StepReport {
 };
 
 struct Diagnostics {
-  double kinetic_energy = 0;           ///< [J]
-  double max_speed = 0;                ///< max face |u_c| [m/s]
-  double max_divergence = 0;           ///< [1/s]
+  double kinetic_energy = 0;  ///< [J]
+  double max_speed = 0;       ///< max face |u_c| [m/s]
+  double max_divergence = 0;  ///< [1/s]
+  /// sum over the unknown faces of u . div[mu (grad u + grad u^T)] h^3 [W]: the discrete viscous
+  /// term's power, minus the viscous dissipation (<= 0 with walls or periodic sides).
+  double viscous_power = 0;
   std::array<PhaseMeasure, 2> phases;  ///< inside, outside
 };
 
@@ -137,6 +140,7 @@ class FlowSolver {
   void cell_viscosity(const Field& phi, Field& mu) const;
   void check_state(const char* where) const;
   double max_divergence(const FaceField& u) const;
+  double viscous_power() const;
   /// body_force_ = sum of the sources at time t with face density rho.
   void sum_force_sources(double t, const FaceField& rho);
 
@@ -149,6 +153,9 @@ class FlowSolver {
   // Work arrays, allocated once.
   FaceField rho0_, rho_, u_stage_, rhs_rho_, rhs_m_, advect_;
   Field phi0_, phi_rhs_, mu_, div_, flux_a_, flux_b_;
+  // Scratch of diagnostics(), which measures the state without changing it.
+  mutable FaceField viscous_force_;
+  mutable Field diagnostic_mu_;
   std::unique_ptr<PoissonSolver> poisson_;
   PhaseTimes times_;
 };

@@ -17,6 +17,8 @@ inline constexpr Name time{"t_s", "s"};
 inline constexpr Name dt{"dt_s", "s"};
 inline constexpr Name dt_limit{"dt_limit", ""};
 inline constexpr Name kinetic_energy{"kinetic_energy_J", "J"};
+/// The discrete viscous term's power (minus the dissipation rate), <= 0.
+inline constexpr Name viscous_power{"viscous_power_W", "W"};
 inline constexpr Name max_speed{"max_speed_m_s", "m/s"};
 inline constexpr Name max_divergence{"max_div_1_s", "1/s"};
 inline constexpr Name inside_volume{"inside_volume_m3", "m^3"};
@@ -37,7 +39,13 @@ inline constexpr Name outflow{"outflow_m3", "m^3"};
 inline constexpr Name structure_kinetic_energy{"structure_kinetic_energy_J", "J"};
 inline constexpr Name elastic_energy{"elastic_energy_J", "J"};
 inline constexpr Name structure_max_speed{"structure_max_speed_m_s", "m/s"};
+/// sum_e V_e dpsi/dlambda dlambda/dt: the rate at which the activation changes the stored energy.
+inline constexpr Name activation_power{"activation_power_W", "W"};
 inline constexpr Name min_J{"min_J", "1"};
+/// Percentiles over the elements of |det F - 1| (local volume change of the wall).
+inline constexpr Name J_deviation_p01{"J_deviation_p01", "1"};
+inline constexpr Name J_deviation_p50{"J_deviation_p50", "1"};
+inline constexpr Name J_deviation_p99{"J_deviation_p99", "1"};
 inline constexpr Name inverted_elements{"inverted_elements", ""};
 inline constexpr Name interaction_points{"interaction_points", ""};
 

@@ -1,5 +1,6 @@
 #include "libsolver/run/immersed_structure.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -26,12 +27,25 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
                              ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
   }
   boundary_ = boundary_faces(mesh_.mesh.nodes, mesh_.mesh.tets);
-  measure_health();
+  measure_wall();
 }
 
-void ImmersedStructure::measure_health() {
+void ImmersedStructure::measure_wall() {
+  const double t = fluid_.state().time;
   model_->element_measures(coupling_->positions(), J_, stretch_);
   health_ = element_health(J_);
+  J_deviation_ = (J_.array() - 1).abs();
+  // Nearest-rank percentiles, each an nth_element on the same scratch (ascending q).
+  const Eigen::Index m = J_deviation_.size();
+  double* first = J_deviation_.data();
+  const std::array<double, 3> q = {0.01, 0.50, 0.99};
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    double* nth = first + static_cast<Eigen::Index>(std::floor(q[i] * double(m - 1)));
+    std::nth_element(first, nth, first + m);
+    J_deviation_percentiles_[i] = *nth;
+  }
+  settings_.activation.element_rest_length_rates(mesh_.activation_plane, t, lambda_rate_);
+  activation_power_ = model_->activation_power(coupling_->positions(), lambda_rate_);
 }
 
 void ImmersedStructure::update_rest_lengths(double t) {
@@ -51,7 +65,6 @@ void ImmersedStructure::spread_midpoint_force(double dt) {
 BodyStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid_velocity) {
   const IBFEStepReport report = coupling_->move(dt, average_fluid_velocity);
   interaction_points_ = report.interaction_points;
-  health_ = {report.min_J, report.inverted};
   if (cavity_) {
     outflow_rate_ = cavity_->outflow_rate(coupling_->midpoint_positions(), coupling_->velocities(),
                                           average_fluid_velocity, coupling_->interaction());
@@ -61,6 +74,7 @@ BodyStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid
   // as a restart from it sets them: the next stable_dt, the energy column and the frame then
   // see the same lambda whether or not the run was restarted here.
   update_rest_lengths(fluid_.state().time);
+  measure_wall();
   return {report.interaction_points, report.min_J};
 }
 
@@ -77,7 +91,11 @@ std::vector<CsvColumn> ImmersedStructure::diagnostics_columns() {
       csv_column(col::elastic_energy, [this](std::ostream& o) { o << coupling_->elastic_energy(); }),
       csv_column(col::structure_max_speed,
                  [this](std::ostream& o) { o << coupling_->velocities().rowwise().norm().maxCoeff(); }),
+      csv_column(col::activation_power, [this](std::ostream& o) { o << activation_power_; }),
       csv_column(col::min_J, [this](std::ostream& o) { o << health_.min_J; }),
+      csv_column(col::J_deviation_p01, [this](std::ostream& o) { o << J_deviation_percentiles_[0]; }),
+      csv_column(col::J_deviation_p50, [this](std::ostream& o) { o << J_deviation_percentiles_[1]; }),
+      csv_column(col::J_deviation_p99, [this](std::ostream& o) { o << J_deviation_percentiles_[2]; }),
       csv_column(col::inverted_elements, [this](std::ostream& o) { o << health_.inverted; }),
       csv_column(col::interaction_points, [this](std::ostream& o) { o << interaction_points_; }),
   };
@@ -133,7 +151,7 @@ void ImmersedStructure::read_checkpoint(const std::string& path) {
   outflow_volume_ = accumulated[0];
   outflow_rate_ = accumulated[1];
   update_rest_lengths(fluid_.state().time);
-  measure_health();
+  measure_wall();
 }
 
 }  // namespace gisim::solver

@@ -3,6 +3,7 @@
 // the IBFE coupling to the flow solver and the structure's diagnostics (cavity volume and
 // outflow, lumen sections, energies, element health), outputs and checkpoint: the IBFE kind of
 // ImmersedBody. A run (run/simulation.hpp) builds one for the case's "structure" block.
+#include <array>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -61,8 +62,9 @@ class ImmersedStructure final : public ImmersedBody {
 
  private:
   void update_rest_lengths(double t);
-  /// Element health at the current positions from scratch (start and restart; a step reports it).
-  void measure_health();
+  /// Element health, the |J - 1| distribution and the activation power at the current
+  /// positions and time (start, restart and after every step).
+  void measure_wall();
 
   StructureSettings settings_;
   FlowSolver& fluid_;
@@ -73,11 +75,13 @@ class ImmersedStructure final : public ImmersedBody {
   std::unique_ptr<CavityMonitor> cavity_;
   std::unique_ptr<SectionMonitor> sections_;
   std::vector<StructureFace> boundary_;
-  double outflow_rate_ = 0;              ///< [m^3/s], the last step's
-  double outflow_volume_ = 0;            ///< [m^3] since t = 0
-  ElementHealth health_;                 ///< min det F and inverted elements at the current positions
-  Eigen::Index interaction_points_ = 0;  ///< of the last step (0 before the first)
-  Eigen::VectorXd lambda_, J_, stretch_;
+  double outflow_rate_ = 0;                          ///< [m^3/s], the last step's
+  double outflow_volume_ = 0;                        ///< [m^3] since t = 0
+  ElementHealth health_;                             ///< min det F and inverted elements at the current positions
+  std::array<double, 3> J_deviation_percentiles_{};  ///< P1, P50, P99 of |J - 1| over the elements
+  double activation_power_ = 0;                      ///< [W] at the current state
+  Eigen::Index interaction_points_ = 0;              ///< of the last step (0 before the first)
+  Eigen::VectorXd lambda_, lambda_rate_, J_, stretch_, J_deviation_;
   std::vector<SectionMeasure> section_values_;
 };
 

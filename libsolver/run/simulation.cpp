@@ -175,6 +175,7 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
       csv_column(col::dt, [this](std::ostream& o) { o << row_.dt; }),
       csv_column(col::dt_limit, [this](std::ostream& o) { o << (initial_row_ ? "initial" : to_string(row_.limit)); }),
       csv_column(col::kinetic_energy, [&d](std::ostream& o) { o << d.kinetic_energy; }),
+      csv_column(col::viscous_power, [&d](std::ostream& o) { o << d.viscous_power; }),
       csv_column(col::max_speed, [&d](std::ostream& o) { o << d.max_speed; }),
       // Row 0 has no step: its divergence is the initial field's.
       csv_column(
@@ -215,6 +216,11 @@ void Simulation::start() {
       }
     }
   }
+
+  // The resolved case beside the outputs: what a report or a reader of the folder needs to
+  // know of the run (grid, schedule, materials) without being told again.
+  core::write_atomically((fs::path(dir_) / kResolvedCaseFile).string(),
+                         [this](std::ostream& o) { o << to_json(case_).dump(2) << '\n'; });
 
   // Diagnostics: the fluid's columns then every body's; then every body's own tables.
   std::vector<CsvColumn> columns = fluid_columns();

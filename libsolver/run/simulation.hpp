@@ -26,6 +26,10 @@
 
 namespace gisim::solver {
 
+/// The file in the output folder that holds the run's resolved case (to_json of the Case), written
+/// when the run starts.
+inline constexpr const char* kResolvedCaseFile = "case.resolved.json";
+
 struct RunOptions {
   std::string output_directory;  ///< created if missing
   std::string restart_file;      ///< a run folder or its checkpoint.json (or checkpoint.bin); empty: initial condition

@@ -77,6 +77,20 @@ double ElasticModel::energy(const geom::Points3& x) const {
   return total;
 }
 
+double ElasticModel::activation_power(const geom::Points3& x, const Eigen::VectorXd& lambda_rate) const {
+  const Eigen::Index m = element_count();
+  if (lambda_rate.size() != m) throw std::invalid_argument("activation_power: lambda_rate needs one entry per element");
+  double total = 0;
+#pragma omp parallel for reduction(+ : total) schedule(static) if (m >= kThreadedMinElements)
+  for (Eigen::Index e = 0; e < m; ++e) {
+    if (lambda_rate(e) == 0) continue;
+    total += volume_(e) * lambda_rate(e) *
+             strain_energy_rest_length_derivative(deformation_gradient(x, e), fiber_.row(e).transpose(), lambda_(e),
+                                                  material_[e]);
+  }
+  return total;
+}
+
 Eigen::Index ElasticModel::forces(const geom::Points3& x, geom::Points3& f) {
   const Eigen::Index m = element_count(), n = node_count();
   Eigen::Index inverted = 0;

@@ -68,6 +68,11 @@ class ElasticModel final : public ElasticStructure {
   /// Total elastic energy [J] at x; +infinity if any element has det F <= 0.
   double energy(const geom::Points3& x) const override;
 
+  /// Power of the activation [W]: sum_e V_e dpsi/dlambda_e * lambda_rate_e at positions x, the rate
+  /// at which changing rest lengths (lambda_rate, M entries [1/s]) change the stored energy at
+  /// fixed shape. With the fluid's viscous power it closes the run's energy budget.
+  double activation_power(const geom::Points3& x, const Eigen::VectorXd& lambda_rate) const;
+
   /// Nodal elastic forces f = -dE/dx [N] (N x 3, resized if needed). Inverted elements
   /// (det F <= 0) contribute nothing; returns their number.
   Eigen::Index forces(const geom::Points3& x, geom::Points3& f) override;

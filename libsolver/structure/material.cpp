@@ -79,6 +79,14 @@ double strain_energy_density(const Eigen::Matrix3d& F, const Eigen::Vector3d& a,
   return psi;
 }
 
+double strain_energy_rest_length_derivative(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,
+                                            const ElementMaterial& m) {
+  if (!(m.fiber_modulus > 0)) return 0;
+  const double s = (F * a).norm();
+  if (m.fiber_tension_only && s < lambda) return 0;
+  return -m.fiber_modulus * (s / lambda - 1) * s / (lambda * lambda);
+}
+
 Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,
                                       const ElementMaterial& m) {
   const double J = F.determinant();

@@ -80,6 +80,12 @@ struct ElementMaterial {
 double strain_energy_density(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,
                              const ElementMaterial& m);
 
+/// dpsi/dlambda [Pa] at fixed F: the fiber term's -C' (s/lambda - 1) s/lambda^2 (0 without a fiber
+/// or for a slack tension-only fiber). Times d lambda/dt it is the power the activation puts into
+/// the stored energy.
+double strain_energy_rest_length_derivative(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,
+                                            const ElementMaterial& m);
+
 /// First Piola-Kirchhoff stress P = dpsi/dF [Pa]. Requires det F > 0.
 Eigen::Matrix3d first_piola_kirchhoff(const Eigen::Matrix3d& F, const Eigen::Vector3d& a, double lambda,
                                       const ElementMaterial& m);
