@@ -51,7 +51,7 @@ $(PERI_SIM)/run_summary.json: $(PERI_DIR)/case.json
 	fi
 
 $(PERI_DIR)/summary.md: $(PERI_SIM)/run_summary.json
-	$(BIN)/gisim report $(PERI_SIM) --activation $(DATA)/activation_table2.json --out $(PERI_DIR)
+	$(BIN)/gisim report $(PERI_SIM) --out $(PERI_DIR)
 
 $(PERI_PICTURES)/stage_1_pylorus_closed.png: $(PERI_SIM)/run_summary.json $(REPO)/pipelines/peristalsis_frames.sh \
                                              $(REPO)/pipelines/peristalsis_frame.gp $(REPO)/pipelines/peristalsis_plots.gp

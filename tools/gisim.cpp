@@ -2,7 +2,7 @@
 //
 //   gisim run CASE.json [--out DIR] [--restart RUN_DIR|checkpoint.json] [--threads N] [--quiet]
 //   gisim check CASE.json
-//   gisim report RUN_DIR --activation SCHEDULE.json [--out DIR]
+//   gisim report RUN_DIR [--out DIR]
 //
 // Exit codes: 0 done, 1 bad input (a bad path, an unusable or torn checkpoint set, an output
 // folder another run holds), 2 the run failed (blow-up, a pressure solve far above its
@@ -83,15 +83,15 @@ int gisim_main(int argc, char** argv) {
   run->add_flag("--no-fields", no_fields, "skip .vti/.vtp output (benchmarks)");
   CLI::App* check = app.add_subcommand("check", "validate a case and print it with all defaults resolved");
   check->add_option("case", case_path, "case file (JSON)")->required();
-  std::string run_dir, activation_path, report_dir;
+  std::string run_dir, report_dir;
   CLI::App* report = app.add_subcommand(
       "report", "check a finished peristalsis run against the paper's observations; write summary.md/json");
-  report->add_option("run", run_dir, "run folder (diagnostics.csv, sections.csv, run_summary.json)")
+  report
+      ->add_option("run", run_dir,
+                   "run folder (case.resolved.json: schedule, grid, planes file; diagnostics.csv, sections.csv, "
+                   "run_summary.json)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  report->add_option("--activation", activation_path, "the activation schedule the run used (JSON)")
-      ->required()
-      ->check(CLI::ExistingFile);
   report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
   try {
     app.parse(argc, argv);
@@ -103,14 +103,15 @@ int gisim_main(int argc, char** argv) {
 
   if (report->parsed()) {
     try {
+      const gisim::solver::Case run_case = gisim::solver::load_run_case(run_dir);
+      const gisim::solver::ReportSetup setup = gisim::solver::report_setup(run_case);
       const gisim::solver::PeristalsisRun r = gisim::solver::read_peristalsis_run(run_dir);
-      const gisim::solver::PeristalsisReport rep =
-          gisim::solver::compute_peristalsis_report(r, gisim::solver::ActivationSchedule::load(activation_path));
+      const gisim::solver::PeristalsisReport rep = gisim::solver::compute_peristalsis_report(r, setup);
       if (report_dir.empty()) report_dir = run_dir;
       std::filesystem::create_directories(report_dir);
       gisim::solver::write_peristalsis_summary(rep, report_dir);
-      std::printf("gisim report: %s/summary.md: observations %s\n", report_dir.c_str(),
-                  rep.pass() ? "all pass" : "NOT all pass");
+      std::printf("gisim report: %s/summary.md: %s\n", report_dir.c_str(),
+                  gisim::solver::to_string(rep.overall()).c_str());
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gisim: error: %s\n", e.what());

@@ -3,221 +3,100 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "libgeom/core/atomic_file.hpp"
-#include "libgeom/core/json_reader.hpp"
-#include "libsolver/io/diagnostics_columns.hpp"
+#include "libgeom/io/planes_file.hpp"
+#include "libsolver/coupling/delta_kernel.hpp"
+#include "libsolver/run/simulation.hpp"
 
 namespace gisim::solver {
 
 namespace {
 
-namespace fs = std::filesystem;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// A CSV file as columns looked up by header name; a column is parsed as numbers when asked
-/// for, so text columns the report does not use (e.g. dt_limit) are no error.
-class CsvColumns {
- public:
-  explicit CsvColumns(const std::string& path) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open file");
-    std::string line;
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file (no header row)");
-    names_ = split(line);
-    columns_.resize(names_.size());
-    for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
-      if (line.empty() || line == "\r") continue;
-      const std::vector<std::string> fields = split(line);
-      if (fields.size() != names_.size())
-        throw std::runtime_error(path + ": line " + std::to_string(line_no) + " has " + std::to_string(fields.size()) +
-                                 " fields, the header has " + std::to_string(names_.size()));
-      for (std::size_t c = 0; c < fields.size(); ++c) columns_[c].push_back(fields[c]);
-      line_numbers_.push_back(line_no);
-    }
-  }
-
-  bool has(const std::string& name) const { return std::find(names_.begin(), names_.end(), name) != names_.end(); }
-  const std::vector<std::string>& names() const { return names_; }
-  std::size_t rows() const { return columns_.empty() ? 0 : columns_.front().size(); }
-
-  /// The column's first `rows` values; throws naming the file and the column if it is absent.
-  std::vector<double> column(const std::string& name, std::size_t rows) const {
-    const auto it = std::find(names_.begin(), names_.end(), name);
-    if (it == names_.end()) throw std::runtime_error(path_ + ": no column \"" + name + "\" in the header");
-    const std::vector<std::string>& text = columns_[static_cast<std::size_t>(it - names_.begin())];
-    std::vector<double> v(rows);
-    for (std::size_t r = 0; r < rows; ++r) v[r] = parse(text[r], line_numbers_[r], name);
-    return v;
-  }
-
- private:
-  static std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return "";
-    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-  }
-  static std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream s(line);
-    for (std::string f; std::getline(s, f, ',');) out.push_back(trim(f));
-    if (!line.empty() && line.back() == ',') out.emplace_back();
-    return out;
-  }
-  double parse(const std::string& text, std::size_t line_no, const std::string& name) const {
-    const std::string where = path_ + ": line " + std::to_string(line_no) + ", column \"" + name + "\": ";
-    char* end = nullptr;
-    const double x = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size())
-      throw std::runtime_error(where + "\"" + text + "\" is not a number");
-    if (!std::isfinite(x)) throw std::runtime_error(where + "\"" + text + "\" is not finite");
-    return x;
-  }
-
-  std::string path_;
-  std::vector<std::string> names_;
-  std::vector<std::vector<std::string>> columns_;
-  std::vector<std::size_t> line_numbers_;
-};
-
-RunSummaryRecord read_run_summary(const std::string& path) {
-  const nlohmann::json root_json = core::load_json(path);
-  // Not strict about unknown keys: the solver may add fields without breaking the report.
-  core::JsonReader root(root_json, path);
-  constexpr double kBig = 1e18;
-  RunSummaryRecord s;
-  s.steps = static_cast<long>(root.number("steps", core::between(0, kBig, "")));
-  s.final_time_s = root.number("final_time_s", core::between(0, kBig, "s"));
-  s.wall_s = root.number("wall_s", core::between(0, kBig, "s"));
-  s.setup_s = root.number("setup_s", core::between(0, kBig, "s"));
-  s.threads = static_cast<int>(root.number("threads", core::between(0, 1e6, "")));
-  s.peak_rss_bytes = root.number("peak_rss_bytes", core::between(0, kBig, "bytes"));
-  s.cells = static_cast<long>(root.number("cells", core::between(0, kBig, "")));
-  s.structure_nodes = static_cast<long>(root.number("structure_nodes", core::between(0, kBig, "")));
-  s.structure_elements = static_cast<long>(root.number("structure_elements", core::between(0, kBig, "")));
-  core::JsonReader sec = root.object("seconds");
-  s.structure_forces_s = sec.number("structure_forces", core::between(0, kBig, "s"));
-  s.coupling_s = sec.number("coupling", core::between(0, kBig, "s"));
-  s.fluid_s = sec.number("fluid", core::between(0, kBig, "s"));
-  s.output_s = sec.number("output", core::between(0, kBig, "s"));
-  return s;
+std::string fmt(double x, const char* format = "%.3g") {
+  if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
 }
 
-/// The section planes of a sections.csv header: the i of every area_<i>_m2, increasing.
-std::vector<int> section_planes(const CsvColumns& csv) {
-  std::vector<int> planes;
-  for (const std::string& n : csv.names()) {
-    const std::string pre = columns::section_area_prefix, post = columns::section_area_suffix;
-    if (n.size() <= pre.size() + post.size() || n.compare(0, pre.size(), pre) != 0 ||
-        n.compare(n.size() - post.size(), post.size(), post) != 0)
-      continue;
-    const std::string digits = n.substr(pre.size(), n.size() - pre.size() - post.size());
-    if (digits.find_first_not_of("0123456789") == std::string::npos) planes.push_back(std::stoi(digits));
+/// Integral over [t0, t1] of the piecewise-linear interpolant of (t, y), by the trapezoid rule
+/// on the rows (an interval partly inside counts with its inside part).
+double integrate(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1) {
+  double sum = 0;
+  for (std::size_t r = 1; r < t.size(); ++r) {
+    const double a = std::max(t[r - 1], t0), b = std::min(t[r], t1), dt = t[r] - t[r - 1];
+    if (!(b > a) || !(dt > 0)) continue;
+    const auto at = [&](double s) { return y[r - 1] + (y[r] - y[r - 1]) * (s - t[r - 1]) / dt; };
+    sum += 0.5 * (b - a) * (at(a) + at(b));
   }
-  std::sort(planes.begin(), planes.end());
-  return planes;
+  return sum;
 }
 
-}  // namespace
-
-PeristalsisRun read_peristalsis_run(const std::string& dir) {
-  const std::string diag_path = (fs::path(dir) / "diagnostics.csv").string();
-  const std::string sec_path = (fs::path(dir) / "sections.csv").string();
-  const CsvColumns diag(diag_path), sec(sec_path);
-  const std::size_t n = std::min(diag.rows(), sec.rows());
-
-  PeristalsisRun run;
-  run.dir = dir;
-  run.step = diag.column(columns::step.name, n);
-  run.t_s = diag.column(columns::time.name, n);
-  run.wall_s = diag.column(columns::wall.name, n);
-  run.kinetic_energy_J = diag.column(columns::kinetic_energy.name, n);
-  run.cavity_volume_m3 = diag.column(columns::cavity_volume.name, n);
-  run.outflow_m3 = diag.column(columns::outflow.name, n);
-  run.structure_kinetic_energy_J = diag.column(columns::structure_kinetic_energy.name, n);
-  run.elastic_energy_J = diag.column(columns::elastic_energy.name, n);
-  run.min_J = diag.column(columns::min_J.name, n);
-  run.inverted_elements = diag.column(columns::inverted_elements.name, n);
-
-  const std::vector<double> sec_step = sec.column(columns::step.name, n);
-  for (std::size_t r = 0; r < n; ++r)
-    if (sec_step[r] != run.step[r]) {
-      std::ostringstream s;
-      s << sec_path << ": data row " << r + 1 << " has step " << sec_step[r] << " where diagnostics.csv has step "
-        << run.step[r];
-      throw std::runtime_error(s.str());
-    }
-  for (int plane : section_planes(sec)) {
-    SectionSeries s;
-    s.plane = plane;
-    s.area_m2 = sec.column(columns::section_area(plane), n);
-    s.axial_mean_m_s = sec.column(columns::section_axial_mean(plane), n);
-    s.axial_min_m_s = sec.column(columns::section_axial_min(plane), n);
-    s.axial_max_m_s = sec.column(columns::section_axial_max(plane), n);
-    run.sections.push_back(std::move(s));
-  }
-  const fs::path summary = fs::path(dir) / "run_summary.json";
-  if (fs::exists(summary)) run.summary = read_run_summary(summary.string());
-  return run;
+/// The length of [t0, t1] that the rows cover.
+double covered(const std::vector<double>& t, double t0, double t1) {
+  return t.empty() ? 0 : std::max(0.0, std::min(t1, t.back()) - std::max(t0, t.front()));
 }
 
-PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ActivationSchedule& schedule,
-                                             const ReportTolerances& tol) {
+/// y at time s, linear between rows, clamped to the first and last row.
+double value_at(const std::vector<double>& t, const std::vector<double>& y, double s) {
+  if (s <= t.front()) return y.front();
+  if (s >= t.back()) return y.back();
+  const auto r = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), s) - t.begin());
+  const double dt = t[r] - t[r - 1];
+  return dt > 0 ? y[r - 1] + (y[r] - y[r - 1]) * (s - t[r - 1]) / dt : y[r];
+}
+
+/// Running trapezoid integral of y over the rows, 0 in row 0.
+std::vector<double> cumulative(const std::vector<double>& t, const std::vector<double>& y) {
+  std::vector<double> c(t.size(), 0);
+  for (std::size_t r = 1; r < t.size(); ++r) c[r] = c[r - 1] + 0.5 * (t[r] - t[r - 1]) * (y[r] + y[r - 1]);
+  return c;
+}
+
+/// Least-squares slope of y against x (NaN when the x do not spread).
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / y.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxx > 0 ? sxy / sxx : std::nan("");
+}
+
+const SectionSeries* find_section(const PeristalsisRun& run, int plane) {
+  for (const auto& s : run.sections)
+    if (s.plane == plane) return &s;
+  return nullptr;
+}
+
+void travel(const PeristalsisRun& run, const ReportSetup& setup, const ReportTolerances& tol,
+            const std::vector<const PlaneActivation*>& wave, const std::vector<std::vector<double>>& relative,
+            TravelObservation& tr) {
   const std::size_t n = run.t_s.size();
-  std::vector<const std::vector<double>*> columns = {&run.step,
-                                                     &run.t_s,
-                                                     &run.wall_s,
-                                                     &run.kinetic_energy_J,
-                                                     &run.cavity_volume_m3,
-                                                     &run.outflow_m3,
-                                                     &run.structure_kinetic_energy_J,
-                                                     &run.elastic_energy_J,
-                                                     &run.min_J,
-                                                     &run.inverted_elements};
-  for (const auto& s : run.sections)
-    for (const auto* c : {&s.area_m2, &s.axial_mean_m_s, &s.axial_min_m_s, &s.axial_max_m_s}) columns.push_back(c);
-  if (n == 0) throw std::invalid_argument("peristalsis report: the run has no rows");
-  for (const auto* c : columns)
-    if (c->size() != n) throw std::invalid_argument("peristalsis report: columns of different lengths");
-
-  // The wave: the Gaussian planes the run has sections of, by plane index (= fundus to pylorus).
-  std::vector<const PlaneActivation*> wave;
-  std::vector<const SectionSeries*> wave_sections;
-  for (const auto& s : run.sections)
-    for (const auto& p : schedule.planes())
-      if (p.plane == s.plane && p.law == ActivationLaw::Gaussian) {
-        wave.push_back(&p);
-        wave_sections.push_back(&s);
-      }
-  if (wave.empty())
-    throw std::runtime_error(run.dir + "/sections.csv: none of its planes is Gaussian-activated in the schedule");
-  std::vector<std::vector<double>> relative(wave.size(), std::vector<double>(n));
-  for (std::size_t w = 0; w < wave.size(); ++w) {
-    const std::vector<double>& a = wave_sections[w]->area_m2;
-    if (!(a[0] > 0))
-      throw std::runtime_error(run.dir + "/sections.csv: area_" + std::to_string(wave[w]->plane) +
-                               "_m2 is not positive in the first row");
-    for (std::size_t r = 0; r < n; ++r) relative[w][r] = a[r] / a[0];
-  }
-
-  PeristalsisReport rep;
-  rep.dir = run.dir;
-  rep.rows = static_cast<long>(n);
-  rep.final_time_s = run.t_s.back();
-
-  // 1. The contraction travels.
-  TravelObservation& tr = rep.travel;
   tr.lag_tolerance_s = tol.lag_s;
   tr.min_contraction = tol.min_contraction;
+  tr.speed_ratio_tolerance = tol.speed_ratio;
   tr.times_increasing = true;
-  double last_timed = -HUGE_VAL;
+  double wave_start = kInf, wave_end = -kInf;
+  for (const auto* p : wave) {
+    wave_start = std::min(wave_start, p->t_a);
+    wave_end = std::max(wave_end, p->t_b);
+  }
+
+  // Positions along the centerline: the polyline through the plane origins, in index order.
+  std::vector<std::pair<int, double>> position;
+  for (std::size_t i = 0; i < setup.planes.size(); ++i)
+    position.emplace_back(
+        setup.planes[i].plane,
+        i == 0 ? 0.0 : position.back().second + (setup.planes[i].origin - setup.planes[i - 1].origin).norm());
+  bool all_positioned = true;
+  std::vector<double> x, t_min, t_avg;
+  double last_timed = -kInf;
   for (std::size_t w = 0; w < wave.size(); ++w) {
     const auto r =
         static_cast<std::size_t>(std::min_element(relative[w].begin(), relative[w].end()) - relative[w].begin());
@@ -228,43 +107,90 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
     pw.lag_s = pw.t_min_area_s - pw.t_avg_s;
     pw.min_relative_area = relative[w][r];
     pw.timed = 1 - pw.min_relative_area >= tol.min_contraction;
+    const auto p = std::find_if(position.begin(), position.end(), [&](const auto& q) { return q.first == pw.plane; });
+    if (p != position.end()) pw.position_m = p->second;
     if (pw.timed) {
       if (!(pw.t_min_area_s > last_timed)) tr.times_increasing = false;
       last_timed = pw.t_min_area_s;
       tr.max_abs_lag_s = std::max(tr.max_abs_lag_s, std::abs(pw.lag_s));
       ++tr.timed_planes;
+      all_positioned = all_positioned && p != position.end();
+      x.push_back(pw.position_m);
+      t_min.push_back(pw.t_min_area_s);
+      t_avg.push_back(pw.t_avg_s);
     }
     tr.planes.push_back(pw);
   }
-  // Two timed planes at least: one plane's minimum shows a contraction, not that it travels.
-  tr.pass = tr.timed_planes >= 2 && tr.times_increasing && tr.max_abs_lag_s < tol.lag_s;
+  tr.measured_speed_m_s = slope(t_min, x);
+  tr.schedule_speed_m_s = slope(t_avg, x);
+  tr.speed_ratio = tr.measured_speed_m_s / tr.schedule_speed_m_s;
 
-  std::vector<std::size_t> ring(n);  // index into wave of the contracting ring, per row
+  // The ring during the wave only: before and after it every plane is near rest and the
+  // smallest relative area is noise.
   for (std::size_t r = 0; r < n; ++r) {
+    if (run.t_s[r] < wave_start || run.t_s[r] > wave_end) continue;
+    std::size_t ring = 0;
     for (std::size_t w = 1; w < wave.size(); ++w)
-      if (relative[w][r] < relative[ring[r]][r]) ring[r] = w;
-    if (tr.ring.empty() || tr.ring.back().plane != wave[ring[r]]->plane)
-      tr.ring.push_back({wave[ring[r]]->plane, run.t_s[r], run.t_s[r]});
+      if (relative[w][r] < relative[ring][r]) ring = w;
+    if (tr.ring.empty() || tr.ring.back().plane != wave[ring]->plane)
+      tr.ring.push_back({wave[ring]->plane, run.t_s[r], run.t_s[r]});
     tr.ring.back().t_end_s = run.t_s[r];
   }
 
-  // 2. The retrograde jet (retrograde = negative axial velocity, toward the fundus).
-  JetObservation& jet = rep.jet;
-  jet.peak_retrograde_speed_m_s = -std::numeric_limits<double>::infinity();
-  jet.peak_retrograde_min_speed_m_s = -std::numeric_limits<double>::infinity();
-  jet.wave_start_s = std::numeric_limits<double>::infinity();
-  jet.wave_end_s = -std::numeric_limits<double>::infinity();
+  std::ostringstream why;
+  const std::string timing = std::to_string(tr.timed_planes) + " of " + std::to_string(wave.size()) +
+                             " planes narrow by >= " + fmt(100 * tol.min_contraction) + "%";
+  // Two timed planes at least: one plane's minimum shows a contraction, not that it travels.
+  if (tr.timed_planes < 2) {
+    tr.verdict = Verdict::Fail;
+    why << "only " << timing << ": no travelling contraction";
+  } else if (!tr.times_increasing) {
+    tr.verdict = Verdict::Fail;
+    why << timing << ", but their area minima are not in order from fundus to pylorus";
+  } else if (!(tr.max_abs_lag_s < tol.lag_s)) {
+    tr.verdict = Verdict::Fail;
+    why << timing << " in order, but max |lag| " << fmt(tr.max_abs_lag_s) << " s >= " << fmt(tol.lag_s) << " s";
+  } else if (!all_positioned || !std::isfinite(tr.speed_ratio)) {
+    tr.verdict = Verdict::NotJudged;
+    why << timing << " in order, max |lag| " << fmt(tr.max_abs_lag_s) << " s; speed not judged: "
+        << (all_positioned ? "the timed planes do not spread in time" : "plane frames missing");
+  } else {
+    const bool ok = std::abs(tr.speed_ratio - 1) <= tol.speed_ratio;
+    tr.verdict = ok ? Verdict::Pass : Verdict::Fail;
+    why << timing << " in order, max |lag| " << fmt(tr.max_abs_lag_s) << " s < " << fmt(tol.lag_s) << " s; ring speed "
+        << fmt(100 * tr.measured_speed_m_s) << " cm/s vs schedule " << fmt(100 * tr.schedule_speed_m_s)
+        << " cm/s (ratio " << fmt(tr.speed_ratio) << ", " << (ok ? "within " : "outside ") << fmt(100 * tol.speed_ratio)
+        << "%)";
+  }
+  tr.reason = why.str();
+}
+
+void jet(const PeristalsisRun& run, const ReportTolerances& tol, const std::vector<const PlaneActivation*>& wave,
+         const std::vector<const SectionSeries*>& wave_sections, const std::vector<std::vector<double>>& relative,
+         JetObservation& jet) {
+  const std::size_t n = run.t_s.size();
+  jet.tolerance = tol.retrograde_time_fraction;
+  jet.wave_start_s = kInf;
+  jet.wave_end_s = -kInf;
   for (const auto* p : wave) {
     jet.wave_start_s = std::min(jet.wave_start_s, p->t_a);
     jet.wave_end_s = std::max(jet.wave_end_s, p->t_b);
   }
-  long retrograde_rows = 0;
+  jet.peak_retrograde_speed_m_s = -kInf;
+  jet.peak_retrograde_min_speed_m_s = -kInf;
+  std::vector<double> retrograde(n, 0), ring_flux(n, 0);
   for (std::size_t r = 0; r < n; ++r) {
-    const double ring_mean = wave_sections[ring[r]]->axial_mean_m_s[r];
+    std::size_t ring = 0;
+    for (std::size_t w = 1; w < wave.size(); ++w)
+      if (relative[w][r] < relative[ring][r]) ring = w;
+    const double ring_mean = wave_sections[ring]->axial_mean_m_s[r];
+    retrograde[r] = ring_mean < 0 ? 1 : 0;
+    ring_flux[r] = ring_mean * wave_sections[ring]->area_m2[r];
+    if (run.t_s[r] < jet.wave_start_s || run.t_s[r] > jet.wave_end_s) continue;
     if (-ring_mean > jet.peak_retrograde_speed_m_s) {
       jet.peak_retrograde_speed_m_s = -ring_mean;
       jet.peak_retrograde_time_s = run.t_s[r];
-      jet.peak_retrograde_plane = wave[ring[r]]->plane;
+      jet.peak_retrograde_plane = wave[ring]->plane;
     }
     for (std::size_t w = 0; w < wave.size(); ++w)
       if (-wave_sections[w]->axial_min_m_s[r] > jet.peak_retrograde_min_speed_m_s) {
@@ -272,52 +198,368 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
         jet.peak_retrograde_min_time_s = run.t_s[r];
         jet.peak_retrograde_min_plane = wave[w]->plane;
       }
-    if (run.t_s[r] >= jet.wave_start_s && run.t_s[r] <= jet.wave_end_s) {
-      ++jet.wave_rows;
-      if (ring_mean < 0) ++retrograde_rows;
-    }
   }
-  jet.retrograde_row_fraction = jet.wave_rows > 0 ? static_cast<double>(retrograde_rows) / jet.wave_rows : 0;
-  jet.pass = jet.peak_retrograde_speed_m_s > 0;
+  jet.wave_time_s = covered(run.t_s, jet.wave_start_s, jet.wave_end_s);
+  jet.retrograde_time_s = integrate(run.t_s, retrograde, jet.wave_start_s, jet.wave_end_s);
+  jet.retrograde_time_fraction = jet.wave_time_s > 0 ? jet.retrograde_time_s / jet.wave_time_s : 0;
+  jet.ring_volume_m3 = integrate(run.t_s, ring_flux, jet.wave_start_s, jet.wave_end_s);
+  std::ostringstream why;
+  if (!(jet.wave_time_s > 0)) {
+    jet.verdict = Verdict::NotJudged;
+    why << "the rows do not reach the wave (t = " << fmt(jet.wave_start_s) << " .. " << fmt(jet.wave_end_s) << " s)";
+  } else {
+    const bool most = jet.retrograde_time_fraction > tol.retrograde_time_fraction, net = jet.ring_volume_m3 < 0;
+    jet.verdict = most && net ? Verdict::Pass : Verdict::Fail;
+    why << "mean flow at the ring retrograde " << fmt(100 * jet.retrograde_time_fraction, "%.0f") << "% of the wave's "
+        << fmt(jet.wave_time_s) << " s (" << (most ? "> " : "<= ") << fmt(100 * tol.retrograde_time_fraction, "%.0f")
+        << "% needed), net volume through the ring " << fmt(jet.ring_volume_m3) << " m^3 ("
+        << (net ? "retrograde" : "NOT retrograde") << "); peak retrograde mean speed "
+        << fmt(100 * jet.peak_retrograde_speed_m_s) << " cm/s at plane " << jet.peak_retrograde_plane;
+  }
+  jet.reason = why.str();
+}
 
-  // 3. The pylorus is not fully closed: what leaves the cavity is what it loses.
+}  // namespace
+
+std::string to_string(Verdict v) {
+  switch (v) {
+    case Verdict::Pass:
+      return "PASS";
+    case Verdict::Fail:
+      return "FAIL";
+    case Verdict::NotJudged:
+      return "NOT JUDGED";
+  }
+  return "?";
+}
+
+Case load_run_case(const std::string& run_dir) {
+  return load_case((std::filesystem::path(run_dir) / kResolvedCaseFile).string());
+}
+
+ReportSetup report_setup(const Case& c) {
+  if (!c.structure)
+    throw core::InputError(c.source + ": field 'structure' = (none): a peristalsis run has a structure");
+  if (c.structure->sections.empty())
+    throw core::InputError(c.source + ": field 'structure.sections' = \"\": the report needs the planes file");
+  if (c.structure->activation.planes().empty())
+    throw core::InputError(c.source + ": field 'structure.activation' = (none): the report needs the schedule");
+  ReportSetup s;
+  s.schedule = c.structure->activation;
+  s.h_m = c.flow.grid.h;
+  s.kernel_width_cells = kernel_width(c.structure->coupling.kernel);
+  for (const auto& p : geom::read_planes_file(c.structure->sections).planes)
+    s.planes.push_back({p.index, p.origin, p.normal});
+  s.pylorus_reference_note = "no static reference was computed for this report";
+  return s;
+}
+
+std::vector<Verdict> PeristalsisReport::verdicts() const {
+  return {travel.verdict,  jet.verdict,  flux.verdict,   pylorus.verdict,
+          outflow.verdict, wall.verdict, energy.verdict, physical.verdict};
+}
+
+Verdict PeristalsisReport::overall() const {
+  const std::vector<Verdict> v = verdicts();
+  if (std::count(v.begin(), v.end(), Verdict::Fail) > 0) return Verdict::Fail;
+  if (std::count(v.begin(), v.end(), Verdict::NotJudged) > 0) return Verdict::NotJudged;
+  return Verdict::Pass;
+}
+
+PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ReportSetup& setup,
+                                             const ReportTolerances& tol) {
+  const std::size_t n = run.t_s.size();
+  std::vector<const std::vector<double>*> columns = {&run.step,
+                                                     &run.t_s,
+                                                     &run.wall_s,
+                                                     &run.kinetic_energy_J,
+                                                     &run.viscous_power_W,
+                                                     &run.cavity_volume_m3,
+                                                     &run.outflow_rate_m3_s,
+                                                     &run.outflow_m3,
+                                                     &run.structure_kinetic_energy_J,
+                                                     &run.elastic_energy_J,
+                                                     &run.activation_power_W,
+                                                     &run.min_J,
+                                                     &run.J_deviation_p01,
+                                                     &run.J_deviation_p50,
+                                                     &run.J_deviation_p99,
+                                                     &run.inverted_elements};
+  for (const auto& s : run.sections)
+    for (const auto* c : {&s.area_m2, &s.axial_mean_m_s, &s.axial_min_m_s, &s.axial_max_m_s}) columns.push_back(c);
+  if (n == 0) throw std::invalid_argument("peristalsis report: the run has no rows");
+  for (const auto* c : columns)
+    if (c->size() != n) throw std::invalid_argument("peristalsis report: columns of different lengths");
+  const std::vector<double>& t = run.t_s;
+
+  // The wave: the Gaussian planes the run has sections of, by plane index (= fundus to pylorus).
+  std::vector<const PlaneActivation*> wave;
+  std::vector<const SectionSeries*> wave_sections;
+  const PlaneActivation* hold = nullptr;
+  for (const auto& p : setup.schedule.planes())
+    if (p.law == ActivationLaw::Hold) hold = &p;
+  for (const auto& s : run.sections)
+    for (const auto& p : setup.schedule.planes())
+      if (p.plane == s.plane && p.law == ActivationLaw::Gaussian) {
+        wave.push_back(&p);
+        wave_sections.push_back(&s);
+      }
+  if (wave.empty())
+    throw std::runtime_error(run.dir + "/sections.csv: none of its planes is Gaussian-activated in the schedule");
+  const auto relative_area = [&](const SectionSeries& s) {
+    if (!(s.area_m2[0] > 0))
+      throw std::runtime_error(run.dir + "/sections.csv: area_" + std::to_string(s.plane) +
+                               "_m2 is not positive in the first row");
+    std::vector<double> rel(n);
+    for (std::size_t r = 0; r < n; ++r) rel[r] = s.area_m2[r] / s.area_m2[0];
+    return rel;
+  };
+  std::vector<std::vector<double>> relative;
+  for (const auto* s : wave_sections) relative.push_back(relative_area(*s));
+
+  PeristalsisReport rep;
+  rep.dir = run.dir;
+  rep.rows = static_cast<long>(n);
+  rep.final_time_s = t.back();
+  rep.h_m = setup.h_m;
+
+  // 1, 2. The contraction travels; it drives a retrograde jet.
+  travel(run, setup, tol, wave, relative, rep.travel);
+  jet(run, tol, wave, wave_sections, relative, rep.jet);
+
+  // 4. The pylorus: its band over the hold, and whether the grid resolves it at all.
+  PylorusObservation& py = rep.pylorus;
+  const SectionSeries* py_section = hold ? find_section(run, hold->plane) : nullptr;
+  py.tolerance = tol.pylorus_closure;
+  py.kernel_support_m = setup.kernel_width_cells * setup.h_m;
+  std::string unresolved;  // empty when the grid resolves the pylorus
+  if (!py_section) {
+    py.verdict = Verdict::NotJudged;
+    py.reason = hold ? "sections.csv has no column of the pylorus plane " + std::to_string(hold->plane)
+                     : "the schedule has no held (pyloric) plane";
+    unresolved = "pylorus unknown (" + py.reason + ")";
+  } else {
+    py.plane = hold->plane;
+    const std::vector<double> rel = relative_area(*py_section);
+    py.rest_area_m2 = py_section->area_m2[0];
+    py.diameter_m = 2 * std::sqrt(py.rest_area_m2 / M_PI);
+    py.resolved = py.kernel_support_m < py.diameter_m;
+    if (!py.resolved)
+      unresolved = "outflow unresolved (kernel " + std::to_string(setup.kernel_width_cells) +
+                   "h = " + fmt(100 * py.kernel_support_m) +
+                   " cm wider than the pylorus d = " + fmt(100 * py.diameter_m) + " cm)";
+    py.hold_start_s = hold->t_hold + tol.hold_settling_s;
+    py.hold_end_s = t.back();
+    const double span = covered(t, py.hold_start_s, py.hold_end_s);
+    py.mean_relative_area = span > 0 ? integrate(t, rel, py.hold_start_s, py.hold_end_s) / span : std::nan("");
+    py.reference = setup.pylorus_reference;
+    std::ostringstream why;
+    why << "mean A/A0 of plane " << py.plane << " over the hold (t = " << fmt(py.hold_start_s) << " .. "
+        << fmt(py.hold_end_s) << " s) " << fmt(py.mean_relative_area, "%.3f");
+    if (!(span > 0)) {
+      py.verdict = Verdict::NotJudged;
+      why.str("");
+      why << "the run ends before the hold starts at t = " << fmt(py.hold_start_s) << " s";
+    } else if (!py.reference) {
+      py.verdict = Verdict::NotJudged;
+      why << "; static reference missing (" << setup.pylorus_reference_note << ")";
+    } else if (!(py.reference->rest_area_m2 > 0) || !(py.reference->static_area_m2 < py.reference->rest_area_m2)) {
+      py.verdict = Verdict::NotJudged;
+      why << "; the static reference does not narrow the pylorus (rest " << fmt(py.reference->rest_area_m2)
+          << " m^2, static " << fmt(py.reference->static_area_m2) << " m^2)";
+    } else {
+      py.static_relative_area = py.reference->static_area_m2 / py.reference->rest_area_m2;
+      const double closure = 1 - py.mean_relative_area, static_closure = 1 - py.static_relative_area;
+      py.closure_error = std::abs(closure - static_closure) / static_closure;
+      const bool ok = py.closure_error <= tol.pylorus_closure;
+      py.verdict = ok ? Verdict::Pass : Verdict::Fail;
+      why << " vs static " << fmt(py.static_relative_area, "%.3f") << ": closure " << fmt(closure, "%.3f") << " vs "
+          << fmt(static_closure, "%.3f") << ", off by " << fmt(100 * py.closure_error, "%.0f") << "% ("
+          << (ok ? "<= " : "> ") << fmt(100 * tol.pylorus_closure, "%.0f") << "%)";
+      if (!py.resolved) why << "; note: " << unresolved;
+    }
+    py.reason = why.str();
+  }
+
+  // 3. Flux balances over the hold.
+  FluxObservation& fx = rep.flux;
+  fx.t_start_s = py.hold_start_s;
+  fx.t_end_s = py.hold_end_s;
+  if (py_section) {
+    FluxBalance b;
+    b.name = "pyloric section flux vs outflow";
+    b.flux_label = "int Q_" + std::to_string(py.plane) + " dt, Q = axial_mean * area";
+    b.target_label = "outflow over the hold";
+    b.tolerance = tol.ring_flux;
+    std::vector<double> q(n);
+    for (std::size_t r = 0; r < n; ++r) q[r] = py_section->axial_mean_m_s[r] * py_section->area_m2[r];
+    b.flux_integral_m3 = integrate(t, q, fx.t_start_s, fx.t_end_s);
+    b.target_m3 = value_at(t, run.outflow_m3, fx.t_end_s) - value_at(t, run.outflow_m3, fx.t_start_s);
+    const double scale = std::max(std::abs(b.flux_integral_m3), std::abs(b.target_m3));
+    b.error_relative = scale > 0 ? std::abs(b.flux_integral_m3 - b.target_m3) / scale : 0;
+    std::ostringstream why;
+    why << b.flux_label << " = " << fmt(b.flux_integral_m3) << " m^3 vs " << b.target_label << " " << fmt(b.target_m3)
+        << " m^3, off by " << fmt(100 * b.error_relative, "%.0f") << "%";
+    if (!(covered(t, fx.t_start_s, fx.t_end_s) > 0)) {
+      b.verdict = Verdict::NotJudged;
+      why.str("");
+      why << "the run ends before the hold";
+    } else if (!unresolved.empty()) {
+      b.verdict = Verdict::NotJudged;
+      why << "; " << unresolved;
+    } else {
+      b.verdict = b.error_relative <= tol.ring_flux ? Verdict::Pass : Verdict::Fail;
+      why << " (" << (b.verdict == Verdict::Pass ? "<= " : "> ") << fmt(100 * tol.ring_flux, "%.0f") << "%)";
+    }
+    b.reason = why.str();
+    fx.balances.push_back(b);
+  }
+  {
+    std::ostringstream why;
+    const auto count = [&](Verdict v) {
+      return std::count_if(fx.balances.begin(), fx.balances.end(), [&](const auto& b) { return b.verdict == v; });
+    };
+    if (fx.balances.empty()) {
+      fx.verdict = Verdict::NotJudged;
+      why << "no flux balance applies (" << py.reason << ")";
+    } else {
+      fx.verdict = count(Verdict::Fail) > 0        ? Verdict::Fail
+                   : count(Verdict::NotJudged) > 0 ? Verdict::NotJudged
+                                                   : Verdict::Pass;
+      for (std::size_t i = 0; i < fx.balances.size(); ++i)
+        why << (i ? "; " : "") << fx.balances[i].name << ": " << to_string(fx.balances[i].verdict) << ", "
+            << fx.balances[i].reason;
+    }
+    fx.reason = why.str();
+  }
+
+  // 5. Outflow and the cavity's volume balance, at every time.
   OutflowObservation& out = rep.outflow;
+  out.tolerance = tol.volume_balance;
   out.initial_volume_m3 = run.cavity_volume_m3.front();
   out.final_volume_m3 = run.cavity_volume_m3.back();
   out.volume_change_m3 = out.final_volume_m3 - out.initial_volume_m3;
   out.outflow_m3 = run.outflow_m3.back();
   out.outflow_fraction = out.outflow_m3 / out.initial_volume_m3;
-  out.balance_error_m3 = std::abs(out.volume_change_m3 + out.outflow_m3);
-  const double scale = std::max(std::abs(out.volume_change_m3), std::abs(out.outflow_m3));
-  out.balance_error_relative = scale > 0 ? out.balance_error_m3 / scale : 0;
-  out.balance_error_relative_to_initial_volume = out.balance_error_m3 / out.initial_volume_m3;
-  out.balance_tolerance = tol.volume_balance;
-  out.pass = out.outflow_m3 > 0 && out.balance_error_relative <= tol.volume_balance;
+  out.max_outflow_m3 = *std::max_element(run.outflow_m3.begin(), run.outflow_m3.end());
+  for (std::size_t r = 0; r < n; ++r) {
+    const double e = std::abs(run.cavity_volume_m3[r] - out.initial_volume_m3 + run.outflow_m3[r]);
+    if (e > out.max_balance_error_m3 || r == 0) {
+      out.max_balance_error_m3 = e;
+      out.max_balance_error_time_s = t[r];
+    }
+  }
+  const double end_error = std::abs(out.volume_change_m3 + out.outflow_m3);
+  out.max_balance_error_relative = out.max_outflow_m3 > 0 ? out.max_balance_error_m3 / out.max_outflow_m3 : kInf;
+  out.end_balance_error_relative = out.max_outflow_m3 > 0 ? end_error / out.max_outflow_m3 : kInf;
+  {
+    std::ostringstream why;
+    why << "outflow " << fmt(out.outflow_m3) << " m^3 (" << fmt(100 * out.outflow_fraction) << "% of V0); max |dV + Q| "
+        << fmt(100 * out.max_balance_error_relative, "%.1f") << "% of max Q (end "
+        << fmt(100 * out.end_balance_error_relative, "%.1f") << "%)";
+    if (!unresolved.empty()) {
+      out.verdict = Verdict::NotJudged;
+      why << "; " << unresolved << ": not judged at this grid";
+    } else if (!(out.outflow_m3 > 0)) {
+      out.verdict = Verdict::Fail;
+      why << "; no volume left through the pylorus";
+    } else {
+      const bool ok = out.max_balance_error_relative <= tol.volume_balance;
+      out.verdict = ok ? Verdict::Pass : Verdict::Fail;
+      why << " (" << (ok ? "<= " : "> ") << fmt(100 * tol.volume_balance) << "% allowed)";
+    }
+    out.reason = why.str();
+  }
 
-  // 4. Nothing unphysical.
+  // 6. The wall stays nearly incompressible.
+  WallObservation& wall = rep.wall;
+  wall.tolerance = tol.J_deviation_p99;
+  wall.min_det_F = kInf;
+  wall.max_J_deviation_p99 = -kInf;
+  for (std::size_t r = 0; r < n; ++r) {
+    wall.max_J_deviation_p01 = std::max(wall.max_J_deviation_p01, run.J_deviation_p01[r]);
+    wall.max_J_deviation_p50 = std::max(wall.max_J_deviation_p50, run.J_deviation_p50[r]);
+    if (run.J_deviation_p99[r] > wall.max_J_deviation_p99 || std::isnan(run.J_deviation_p99[r])) {
+      wall.max_J_deviation_p99 = run.J_deviation_p99[r];
+      wall.max_J_deviation_p99_time_s = t[r];
+    }
+    if (run.min_J[r] < wall.min_det_F) {
+      wall.min_det_F = run.min_J[r];
+      wall.min_det_F_time_s = t[r];
+    }
+  }
+  {
+    const bool ok = wall.max_J_deviation_p99 <= tol.J_deviation_p99;
+    wall.verdict = ok ? Verdict::Pass : Verdict::Fail;
+    wall.reason = "max over time of the P99 of |det F - 1| " + fmt(wall.max_J_deviation_p99) +
+                  " at t = " + fmt(wall.max_J_deviation_p99_time_s) + " s (" + (ok ? "<= " : "> ") +
+                  fmt(tol.J_deviation_p99) + "); min det F " + fmt(wall.min_det_F);
+  }
+
+  // 7. Energy budget.
+  EnergyObservation& en = rep.energy;
+  en.tolerance = tol.energy_residual;
+  const std::vector<double> w_act = cumulative(t, run.activation_power_W);
+  const std::vector<double> visc = cumulative(t, run.viscous_power_W);
+  const double e0 = run.kinetic_energy_J[0] + run.elastic_energy_J[0];
+  en.initial_energy_J = e0;
+  en.max_activation_work_J = -kInf;
+  for (std::size_t r = 0; r < n; ++r) {
+    const double e = run.kinetic_energy_J[r] + run.elastic_energy_J[r];
+    const double residual = e - e0 - w_act[r] - visc[r];  // D = -visc
+    en.max_activation_work_J = std::max(en.max_activation_work_J, w_act[r]);
+    if (std::abs(residual) > en.max_abs_residual_J || std::isnan(residual) || r == 0) {
+      en.max_abs_residual_J = std::abs(residual);
+      en.max_abs_residual_time_s = t[r];
+    }
+    if (r + 1 == n) {
+      en.final_energy_J = e;
+      en.final_activation_work_J = w_act[r];
+      en.final_viscous_dissipation_J = -visc[r];
+      en.final_residual_J = residual;
+    }
+  }
+  en.max_abs_residual_relative = en.max_activation_work_J > 0 ? en.max_abs_residual_J / en.max_activation_work_J : kInf;
+  {
+    std::ostringstream why;
+    if (!(en.max_activation_work_J > 0)) {
+      en.verdict = Verdict::NotJudged;
+      why << "no activation work was done (max W_act " << fmt(en.max_activation_work_J) << " J)";
+    } else {
+      const bool ok = en.max_abs_residual_relative <= tol.energy_residual;
+      en.verdict = ok ? Verdict::Pass : Verdict::Fail;
+      why << "max |E - E0 - W_act + D| " << fmt(100 * en.max_abs_residual_relative, "%.0f") << "% of max W_act "
+          << fmt(en.max_activation_work_J) << " J (" << (ok ? "<= " : "> ") << fmt(100 * tol.energy_residual, "%.0f")
+          << "%); at the end dE " << fmt(en.final_energy_J - e0) << " J = W_act " << fmt(en.final_activation_work_J)
+          << " J - D " << fmt(en.final_viscous_dissipation_J) << " J + residual " << fmt(en.final_residual_J) << " J";
+    }
+    en.reason = why.str();
+  }
+
+  // 8. Nothing unphysical.
   PhysicalObservation& ph = rep.physical;
   ph.all_finite = true;
   for (const auto* c : columns)
     for (double x : *c) ph.all_finite = ph.all_finite && std::isfinite(x);
-  ph.min_det_F = std::numeric_limits<double>::infinity();
-  ph.max_total_energy_J = -std::numeric_limits<double>::infinity();
+  ph.max_total_energy_J = -kInf;
   for (std::size_t r = 0; r < n; ++r) {
     if (run.inverted_elements[r] > 0) ++ph.rows_with_inverted_elements;
     ph.max_inverted_elements = std::max(ph.max_inverted_elements, run.inverted_elements[r]);
-    if (run.min_J[r] < ph.min_det_F) {
-      ph.min_det_F = run.min_J[r];
-      ph.min_det_F_time_s = run.t_s[r];
-    }
-    const double e = run.elastic_energy_J[r] + run.structure_kinetic_energy_J[r] + run.kinetic_energy_J[r];
-    // A NaN energy is kept as the maximum so that the finiteness check below fails on it.
+    const double e = run.elastic_energy_J[r] + run.kinetic_energy_J[r];
+    // A NaN energy is kept as the maximum so that the finiteness check fails on it.
     if (e > ph.max_total_energy_J || std::isnan(e)) {
       ph.max_total_energy_J = e;
-      ph.max_total_energy_time_s = run.t_s[r];
+      ph.max_total_energy_time_s = t[r];
     }
     if (r + 1 == n) ph.final_total_energy_J = e;
   }
-  ph.pass =
-      ph.all_finite && ph.rows_with_inverted_elements == 0 && ph.min_det_F > 0 && std::isfinite(ph.max_total_energy_J);
+  {
+    const bool ok = ph.all_finite && ph.rows_with_inverted_elements == 0 && wall.min_det_F > 0;
+    ph.verdict = ok ? Verdict::Pass : Verdict::Fail;
+    ph.reason = std::string(ph.all_finite ? "all values finite" : "NON-FINITE values") + ", " +
+                std::to_string(ph.rows_with_inverted_elements) + " rows with inverted elements, min det F " +
+                fmt(wall.min_det_F);
+  }
 
   // Cost.
   CostReport& cost = rep.cost;
@@ -334,202 +576,6 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Ac
     cost.wall_per_step_s = cost.steps > 0 ? (run.wall_s.back() - run.wall_s.front()) / cost.steps : 0;
   }
   return rep;
-}
-
-namespace {
-
-std::string num(double x, const char* format = "%.4g") {
-  if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
-const char* verdict(bool pass) { return pass ? "**PASS**" : "**FAIL**"; }
-
-/// A JSON number, or null where it is not finite (JSON has no NaN or infinity).
-nlohmann::json jnum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-nlohmann::json summary_json(const PeristalsisReport& rep) {
-  using nlohmann::json;
-  json planes = json::array(), ring = json::array();
-  for (const auto& p : rep.travel.planes)
-    planes.push_back({{"plane", p.plane},
-                      {"t_avg_s", p.t_avg_s},
-                      {"t_min_area_s", p.t_min_area_s},
-                      {"lag_s", p.lag_s},
-                      {"min_relative_area", jnum(p.min_relative_area)},
-                      {"timed", p.timed}});
-  for (const auto& r : rep.travel.ring)
-    ring.push_back({{"plane", r.plane}, {"t_start_s", r.t_start_s}, {"t_end_s", r.t_end_s}});
-  const auto& jet = rep.jet;
-  const auto& out = rep.outflow;
-  const auto& ph = rep.physical;
-  json cost = {{"source", rep.cost.from_run_summary ? "run_summary.json" : "diagnostics.csv"},
-               {"steps", rep.cost.steps},
-               {"wall_s", rep.cost.wall_s},
-               {"wall_per_step_s", rep.cost.wall_per_step_s}};
-  if (const auto& s = rep.cost.summary) {
-    const double stepping = s->wall_s - s->setup_s;
-    const auto share = [&](double x) { return jnum(stepping > 0 ? x / stepping : 0); };
-    cost.update({{"final_time_s", s->final_time_s},
-                 {"setup_s", s->setup_s},
-                 {"threads", s->threads},
-                 {"peak_rss_bytes", s->peak_rss_bytes},
-                 {"cells", s->cells},
-                 {"structure_nodes", s->structure_nodes},
-                 {"structure_elements", s->structure_elements},
-                 {"seconds",
-                  {{"structure_forces_s", s->structure_forces_s},
-                   {"coupling_s", s->coupling_s},
-                   {"fluid_s", s->fluid_s},
-                   {"output_s", s->output_s}}},
-                 {"share_of_stepping",
-                  {{"structure_forces", share(s->structure_forces_s)},
-                   {"coupling", share(s->coupling_s)},
-                   {"fluid", share(s->fluid_s)},
-                   {"output", share(s->output_s)}}}});
-  }
-  return {
-      {"run_dir", rep.dir},
-      {"rows", rep.rows},
-      {"final_time_s", rep.final_time_s},
-      {"pass", rep.pass()},
-      {"contraction_travels",
-       {{"pass", rep.travel.pass},
-        {"times_increasing", rep.travel.times_increasing},
-        {"max_abs_lag_s", rep.travel.max_abs_lag_s},
-        {"min_contraction", rep.travel.min_contraction},
-        {"timed_planes", rep.travel.timed_planes},
-        {"lag_tolerance_s", rep.travel.lag_tolerance_s},
-        {"planes", planes},
-        {"ring", ring}}},
-      {"retrograde_jet",
-       {{"pass", jet.pass},
-        {"peak_retrograde_speed_m_s", jnum(jet.peak_retrograde_speed_m_s)},
-        {"peak_retrograde_time_s", jet.peak_retrograde_time_s},
-        {"peak_retrograde_plane", jet.peak_retrograde_plane},
-        {"peak_retrograde_min_speed_m_s", jnum(jet.peak_retrograde_min_speed_m_s)},
-        {"peak_retrograde_min_time_s", jet.peak_retrograde_min_time_s},
-        {"peak_retrograde_min_plane", jet.peak_retrograde_min_plane},
-        {"wave_start_s", jet.wave_start_s},
-        {"wave_end_s", jet.wave_end_s},
-        {"wave_rows", jet.wave_rows},
-        {"retrograde_row_fraction", jet.retrograde_row_fraction}}},
-      {"pylorus_open",
-       {{"pass", out.pass},
-        {"initial_volume_m3", jnum(out.initial_volume_m3)},
-        {"final_volume_m3", jnum(out.final_volume_m3)},
-        {"volume_change_m3", jnum(out.volume_change_m3)},
-        {"outflow_m3", jnum(out.outflow_m3)},
-        {"outflow_fraction_of_initial_volume", jnum(out.outflow_fraction)},
-        {"balance_error_m3", jnum(out.balance_error_m3)},
-        {"balance_error_relative", jnum(out.balance_error_relative)},
-        {"balance_error_relative_to_initial_volume", jnum(out.balance_error_relative_to_initial_volume)},
-        {"balance_tolerance", out.balance_tolerance}}},
-      {"nothing_unphysical",
-       {{"pass", ph.pass},
-        {"all_finite", ph.all_finite},
-        {"rows_with_inverted_elements", ph.rows_with_inverted_elements},
-        {"max_inverted_elements", jnum(ph.max_inverted_elements)},
-        {"min_det_F", jnum(ph.min_det_F)},
-        {"min_det_F_time_s", ph.min_det_F_time_s},
-        {"max_total_energy_J", jnum(ph.max_total_energy_J)},
-        {"max_total_energy_time_s", ph.max_total_energy_time_s},
-        {"final_total_energy_J", jnum(ph.final_total_energy_J)}}},
-      {"cost", cost},
-  };
-}
-
-std::string summary_markdown(const PeristalsisReport& rep) {
-  std::ostringstream md;
-  md << "# Gastric peristalsis (Example 1): observations\n\n"
-     << "Run folder: `" << rep.dir << "`, " << rep.rows << " rows, t = 0 .. " << num(rep.final_time_s) << " s. "
-     << "Overall: " << verdict(rep.pass()) << "\n\n";
-
-  const auto& tr = rep.travel;
-  md << "## 1. The contraction travels: " << verdict(tr.pass) << "\n\n"
-     << "Minimum of the relative lumen area A(t)/A(0) per Gaussian-activated plane; pass: times strictly "
-        "increasing toward the pylorus and every |lag| < "
-     << num(tr.lag_tolerance_s) << " s over the planes that narrow by at least " << num(100 * tr.min_contraction)
-     << "% (" << tr.timed_planes << " timed; times increasing: " << (tr.times_increasing ? "yes" : "no")
-     << ", max |lag| " << num(tr.max_abs_lag_s) << " s).\n\n"
-     << "| plane | t_avg [s] | time of min area [s] | lag [s] | min A/A0 | timed |\n|---|---|---|---|---|---|\n";
-  for (const auto& p : tr.planes)
-    md << "| " << p.plane << " | " << num(p.t_avg_s) << " | " << num(p.t_min_area_s) << " | " << num(p.lag_s) << " | "
-       << num(p.min_relative_area) << " | " << (p.timed ? "yes" : "no (too weak)") << " |\n";
-  md << "\nContracting ring (Gaussian plane of smallest A/A0):\n\n| plane | from t [s] | to t [s] |\n|---|---|---|\n";
-  for (const auto& r : tr.ring) md << "| " << r.plane << " | " << num(r.t_start_s) << " | " << num(r.t_end_s) << " |\n";
-
-  const auto& jet = rep.jet;
-  md << "\n## 2. The retrograde jet: " << verdict(jet.pass) << "\n\n"
-     << "Axial velocity is along the fundus-to-pylorus normal; retrograde speed = -axial. Pass: the peak "
-        "retrograde mean speed at the ring is positive.\n\n"
-     << "| quantity | value | t [s] | plane |\n|---|---|---|---|\n"
-     << "| peak retrograde mean speed at the ring [m/s] | " << num(jet.peak_retrograde_speed_m_s) << " | "
-     << num(jet.peak_retrograde_time_s) << " | " << jet.peak_retrograde_plane << " |\n"
-     << "| peak of -axial_min over Gaussian planes [m/s] | " << num(jet.peak_retrograde_min_speed_m_s) << " | "
-     << num(jet.peak_retrograde_min_time_s) << " | " << jet.peak_retrograde_min_plane << " |\n"
-     << "| rows with retrograde ring mean during the wave (t = " << num(jet.wave_start_s) << " .. "
-     << num(jet.wave_end_s) << " s, " << jet.wave_rows << " rows) | " << num(jet.retrograde_row_fraction, "%.3f")
-     << " | | |\n";
-
-  const auto& out = rep.outflow;
-  md << "\n## 3. The pylorus is not fully closed: " << verdict(out.pass) << "\n\n"
-     << "Pass: outflow > 0 and |dV + outflow| / max(|dV|, outflow) <= " << num(out.balance_tolerance) << ".\n\n"
-     << "| quantity | value |\n|---|---|\n"
-     << "| initial cavity volume V0 [m^3] | " << num(out.initial_volume_m3) << " |\n"
-     << "| final cavity volume [m^3] | " << num(out.final_volume_m3) << " |\n"
-     << "| volume change dV [m^3] | " << num(out.volume_change_m3) << " |\n"
-     << "| cumulative outflow [m^3] | " << num(out.outflow_m3) << " |\n"
-     << "| outflow / V0 | " << num(out.outflow_fraction) << " |\n"
-     << "| balance error abs(dV + outflow) [m^3] | " << num(out.balance_error_m3) << " |\n"
-     << "| balance error / max(abs(dV), outflow) | " << num(out.balance_error_relative) << " |\n"
-     << "| balance error / V0 | " << num(out.balance_error_relative_to_initial_volume) << " |\n";
-
-  const auto& ph = rep.physical;
-  md << "\n## 4. Nothing unphysical: " << verdict(ph.pass) << "\n\n"
-     << "| quantity | value |\n|---|---|\n"
-     << "| all values finite | " << (ph.all_finite ? "yes" : "no") << " |\n"
-     << "| rows with inverted elements | " << ph.rows_with_inverted_elements << " (max "
-     << num(ph.max_inverted_elements) << " elements) |\n"
-     << "| min det F | " << num(ph.min_det_F) << " at t = " << num(ph.min_det_F_time_s) << " s |\n"
-     << "| max total energy (elastic + structure KE + fluid KE) [J] | " << num(ph.max_total_energy_J)
-     << " at t = " << num(ph.max_total_energy_time_s) << " s |\n"
-     << "| final total energy [J] | " << num(ph.final_total_energy_J) << " |\n";
-
-  const auto& c = rep.cost;
-  md << "\n## Cost\n\nFrom " << (c.from_run_summary ? "run_summary.json" : "diagnostics.csv (run unfinished)")
-     << ".\n\n| quantity | value |\n|---|---|\n"
-     << "| steps | " << c.steps << " |\n| wall time [s] | " << num(c.wall_s) << " |\n"
-     << "| wall time per step, setup excluded [s] | " << num(c.wall_per_step_s) << " |\n";
-  if (const auto& s = c.summary) {
-    const double stepping = s->wall_s - s->setup_s;
-    const auto part = [&](const char* name, double x) {
-      md << "| " << name << " [s] (share of stepping) | " << num(x) << " ("
-         << num(stepping > 0 ? 100 * x / stepping : 0, "%.1f") << " %) |\n";
-    };
-    md << "| setup [s] | " << num(s->setup_s) << " |\n| threads | " << s->threads << " |\n"
-       << "| peak memory [MiB] | " << num(s->peak_rss_bytes / (1024.0 * 1024.0), "%.1f") << " |\n"
-       << "| fluid cells | " << s->cells << " |\n| structure nodes / elements | " << s->structure_nodes << " / "
-       << s->structure_elements << " |\n";
-    part("structure forces", s->structure_forces_s);
-    part("coupling", s->coupling_s);
-    part("fluid", s->fluid_s);
-    part("output", s->output_s);
-  }
-  return md.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  core::write_atomically(path.string(), [&](std::ostream& o) { o << text; });
-}
-
-}  // namespace
-
-void write_peristalsis_summary(const PeristalsisReport& report, const std::string& out_dir) {
-  write_text(fs::path(out_dir) / "summary.md", summary_markdown(report));
-  write_text(fs::path(out_dir) / "summary.json", summary_json(report).dump(2) + "\n");
 }
 
 }  // namespace gisim::solver

@@ -1,71 +1,68 @@
 #pragma once
-// Checks a finished (or still running) gastric-peristalsis run against the observations of
-// Example 1 of Acharya et al. ("gastric peristalsis in a closed stomach", Table 2 schedule):
-//   1. the contraction travels plane by plane toward the pylorus in step with the schedule,
-//   2. the contracting ring drives a retrograde jet (axial velocity back toward the fundus),
-//   3. the pylorus is not fully closed: fluid leaves, and the cavity volume change balances
-//      the cumulative outflow,
-//   4. nothing unphysical happens (no inverted elements, det F > 0, bounded energy).
-// Three steps: read_peristalsis_run (the run folder's diagnostics.csv, sections.csv and,
-// if present, run_summary.json), compute_peristalsis_report, write_peristalsis_summary
-// (summary.md for people, summary.json for scripts). SI units throughout.
+// Judges a finished gastric-peristalsis run against Example 1 of Acharya et al. (the closed
+// stomach, Table 2 schedule) with observations that a qualitatively wrong run fails:
+//   1. travel:   each ring's area minimum comes at its window's centre, in order, and the ring
+//                moves along the centerline at the schedule's speed;
+//   2. jet:      during the wave the mean flow at the contracting ring is retrograde most of
+//                the time;
+//   3. flux:     over the pylorus hold the flux through the pyloric section is what leaves
+//                through the open duodenal end (a list of flux balances, so more can be added);
+//   4. pylorus:  the held pylorus closes as far as the wall's static equilibrium says;
+//   5. outflow:  some volume leaves, and the cavity loses what leaves, at every time;
+//   6. wall:     the nearly incompressible wall keeps |det F - 1| small;
+//   7. energy:   kinetic + elastic energy change = activation work - viscous dissipation, up to
+//                the scheme's numerical dissipation;
+//   8. nothing unphysical: finite values, no inverted element.
+// Every observation ends PASS, FAIL or NOT JUDGED with its reason (NOT JUDGED where the grid
+// cannot resolve what is measured, or a reference is missing; never a silent pass).
+// Steps: load_run_case + report_setup (what the run's case.resolved.json says: schedule,
+// grid spacing, plane frames), read_peristalsis_run (the CSVs), compute_peristalsis_report,
+// write_peristalsis_summary (summary.md, summary.json). SI units throughout.
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "libsolver/activation/activation_schedule.hpp"
+#include "libsolver/analysis/peristalsis_run.hpp"
+#include "libsolver/case/case.hpp"
 
 namespace gisim::solver {
 
-/// One section plane's columns of sections.csv, one entry per row.
-struct SectionSeries {
-  int plane = 0;                       ///< plane index 1..14
-  std::vector<double> area_m2;         ///< lumen cross-section area [m^2]
-  std::vector<double> axial_mean_m_s;  ///< mean velocity along the fundus->pylorus normal [m/s]
-  std::vector<double> axial_min_m_s;   ///< smallest (most retrograde) axial velocity [m/s]
-  std::vector<double> axial_max_m_s;   ///< largest axial velocity [m/s]
+/// A section plane's frame from the planes file.
+struct PlaneFrame {
+  int plane = 0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< [m]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, fundus -> pylorus
 };
 
-/// run_summary.json, written by the solver when a run ends.
-struct RunSummaryRecord {
-  long steps = 0;
-  double final_time_s = 0, wall_s = 0, setup_s = 0;
-  int threads = 0;
-  double peak_rss_bytes = 0;
-  long cells = 0, structure_nodes = 0, structure_elements = 0;
-  double structure_forces_s = 0, coupling_s = 0, fluid_s = 0, output_s = 0;  ///< "seconds" {...}
+/// The wall's static equilibrium without fluid at one section, measured like the run's
+/// sections: the area at rest and under the schedule's rest lengths at t_s.
+struct SectionAreaReference {
+  double rest_area_m2 = 0, static_area_m2 = 0;
+  double t_s = 0;  ///< the time whose rest lengths the static solve used [s]
 };
 
-/// The columns of a run folder the report uses; every vector has one entry per row (step).
-struct PeristalsisRun {
-  std::string dir;
-  std::vector<double> step, t_s, wall_s;
-  std::vector<double> kinetic_energy_J;  ///< fluid kinetic energy [J]
-  std::vector<double> cavity_volume_m3;  ///< volume inside the deformed inner wall [m^3]
-  std::vector<double> outflow_m3;        ///< cumulative volume out through the cap [m^3]
-  std::vector<double> structure_kinetic_energy_J, elastic_energy_J;
-  std::vector<double> min_J;                ///< smallest det F over the elements
-  std::vector<double> inverted_elements;    ///< count of elements with det F <= 0
-  std::vector<SectionSeries> sections;      ///< by increasing plane index
-  std::optional<RunSummaryRecord> summary;  ///< absent while the run is unfinished
+/// What the report needs besides the CSVs; report_setup fills it from the run's case.
+struct ReportSetup {
+  ActivationSchedule schedule;     ///< its Gaussian planes are the wave, its "hold" plane the pylorus
+  double h_m = 0;                  ///< fluid grid spacing [m]
+  int kernel_width_cells = 4;      ///< support of the IB delta kernel in cells (IB_4: 4)
+  std::vector<PlaneFrame> planes;  ///< every plane of the planes file, by index
+  std::optional<SectionAreaReference> pylorus_reference;
+  std::string pylorus_reference_note;  ///< why pylorus_reference is absent (shown in the summary)
 };
 
-/// Reads a run folder.
-///
-/// Inputs:
-///   dir  folder holding diagnostics.csv and sections.csv (and optionally run_summary.json)
-/// Outputs:
-///   returns the columns above, read by header name (other columns are ignored); the section
-///   planes are the i of the area_<i>_m2 headers, each of which needs its axial_mean_<i>_m_s,
-///   axial_min_<i>_m_s and axial_max_<i>_m_s. When one file has more rows than the other (a
-///   running solver appends to both in turn) only the rows both have are kept.
-/// Throws std::runtime_error, one line naming the file, on a missing file or column, a row
-///   with the wrong number of fields, a non-numeric or non-finite value (with its line, column
-///   and text), sections.csv and diagnostics.csv disagreeing on a row's step, or a
-///   run_summary.json field that is missing or not a non-negative number.
-PeristalsisRun read_peristalsis_run(const std::string& dir);
+/// RUN_DIR/case.resolved.json (the case the run wrote beside its outputs), parsed and validated
+/// like any case. Throws core::InputError naming the file.
+Case load_run_case(const std::string& run_dir);
 
-/// Thresholds of the pass flags.
+/// The schedule, h, the kernel width and the plane frames (geom::read_planes_file on
+/// structure.sections) of a case; pylorus_reference stays empty, with a note saying so.
+/// Throws core::InputError when the case has no structure, no sections file or no activation.
+ReportSetup report_setup(const Case& c);
+
+/// Thresholds of the verdicts; each value's reason is beside it.
 struct ReportTolerances {
   // Largest |t_min_area - t_avg| for a plane to count as "in step with the schedule" [s].
   // Table 2 centres neighbouring planes 0.25 s apart. The wall lags its rest length (the
@@ -75,16 +72,60 @@ struct ReportTolerances {
   double lag_s = 0.2;
   // Smallest lumen-area reduction 1 - min A/A0 for a plane's minimum to be timed [-]. A plane
   // whose lumen barely narrows has a flat area curve whose minimum falls anywhere in the
-  // noise (in the closed, fluid-filled stomach the first, weakest ring, plane 4 at r_max 0.2,
-  // narrows only ~2% at the demo grid); such planes are reported but not timed.
+  // noise (plane 4 at r_max 0.2 narrows only ~2% at the coarse grids); such planes are
+  // reported but not timed.
   double min_contraction = 0.05;
-  // The "cavity volume change plus outflow balance within 2%" criterion [-].
+  // Largest |measured ring speed / schedule speed - 1| [-]. The ring follows its rest length,
+  // so a lag that is the same at every plane leaves the speed unchanged; only a lag that
+  // drifts along the stomach changes it. The lag check alone still admits a drift of 0.4 s over
+  // the ~1.5 s between the first and last timed centres (ratios 0.8 .. 1.4); 10% allows a
+  // drift of 0.15 s, about the spread of the rings' response times, and the smoke run
+  // (h = 7 mm) measures 1%.
+  double speed_ratio = 0.1;
+  // Smallest share of the wave's time with retrograde mean flow at the ring [-]. In the closed
+  // stomach a narrowing ring squeezes the distal compartment, whose fluid can only go back
+  // through the ring, so the flow there is retrograde while the ring contracts; the ring hands
+  // over to the next, deeper plane near its area minimum, so contraction is about half of the
+  // wave or more (smoke run: a ring's contraction is 60% of its time as the ring); a relaxing
+  // ring draws fluid from both sides (mixed sign). Retrograde for more than half of the wave,
+  // with a net retrograde volume through the ring (a second condition, so that a sign that
+  // flips at random cannot pass), is the jet; a wall pumping forward or not moving has ~0.
+  double retrograde_time_fraction = 0.5;
+  // Time after the pylorus reaches its hold (t_hold) before "the hold" starts [s]: the hold's
+  // C^1 ramp is 1 s long, so the wall follows it closely; at the smoke grid the pyloric area
+  // changes by < 0.2% between t_hold and t_hold + 0.25 s.
+  double hold_settling_s = 0.25;
+  // Largest relative mismatch |int Q_pylorus dt - outflow| / max of the two over the hold [-].
+  // The volume between the pyloric section and the open end changes only with the pylorus'
+  // area, which is held: its change over the hold is a few % of the canal's volume, and
+  // 20% leaves room for it and for the section monitor's discretisation of a narrow lumen.
+  double ring_flux = 0.2;
+  // Largest |measured closure - static closure| / static closure, closure = 1 - A/A0 [-]:
+  // once the hold has settled the fluid is nearly at rest, so the wall's closure is the
+  // static one, less what the fluid trapped in the canal resists; 25%.
+  double pylorus_closure = 0.25;
+  // The "cavity volume change plus outflow balance within 2%" criterion, at every time [-].
   double volume_balance = 0.02;
+  // Largest P99 over time of |det F - 1| [-]. |ln J| ~ p / kappa with the wall's pressure p at
+  // most the largest fiber stress the schedule can make, C'/lambda_min (1/lambda_min - 1) =
+  // 8 kPa at lambda_min = 0.5 (C' = 4 kPa), over kappa = 40 kPa = 100 C: 0.2. The smoke run
+  // measures 0.10.
+  double J_deviation_p99 = 0.2;
+  // Largest max_t |E(t) - E(0) - W_act(t) + D(t)| / max_t W_act(t) [-]. The scheme only
+  // removes energy (upwind advection, time stepping), so the residual is <= 0 and shrinks with
+  // h; the smoke run (h = 7 mm) measures 0.32. A doubled activation power adds -W_act(t) to
+  // the residual and doubles max W_act, which gives at least 0.5 even without numerical
+  // dissipation: 0.4 separates the two.
+  double energy_residual = 0.4;
 };
+
+enum class Verdict { Pass, Fail, NotJudged };
+std::string to_string(Verdict v);  ///< "PASS", "FAIL", "NOT JUDGED"
 
 /// Observation 1, one Gaussian-activated plane.
 struct PlaneWave {
   int plane = 0;
+  double position_m = 0;         ///< along the centerline: cumulative distance between plane origins [m]
   double t_avg_s = 0;            ///< (t_a + t_b)/2 of the schedule [s]
   double t_min_area_s = 0;       ///< time of the row with the smallest A(t)/A(0) [s]
   double lag_s = 0;              ///< t_min_area_s - t_avg_s [s]
@@ -100,47 +141,116 @@ struct RingInterval {
 
 struct TravelObservation {
   std::vector<PlaneWave> planes;   ///< Gaussian planes present in sections.csv, by index
-  std::vector<RingInterval> ring;  ///< the contracting ring (among Gaussian planes) over time
+  std::vector<RingInterval> ring;  ///< the contracting ring (among Gaussian planes) during the wave
   bool times_increasing = false;   ///< t_min_area strictly increasing with the plane index (timed planes)
   double max_abs_lag_s = 0;        ///< over the timed planes
-  double lag_tolerance_s = 0;
-  double min_contraction = 0;
   int timed_planes = 0;
-  bool pass = false;  ///< at least two timed planes, increasing, every |lag| < tolerance
+  double measured_speed_m_s = 0;  ///< least-squares slope of position vs t_min_area (timed planes)
+  double schedule_speed_m_s = 0;  ///< slope of position vs t_avg (the same planes)
+  double speed_ratio = 0;         ///< measured / schedule
+  double lag_tolerance_s = 0, min_contraction = 0, speed_ratio_tolerance = 0;
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
 };
 
 struct JetObservation {
-  double peak_retrograde_speed_m_s = 0;  ///< max over rows of -axial_mean at the ring [m/s]
+  double wave_start_s = 0, wave_end_s = 0;  ///< first Gaussian t_a, last Gaussian t_b [s]
+  double wave_time_s = 0;                   ///< the part of the window the rows cover [s]
+  double retrograde_time_s = 0;             ///< of which with ring axial_mean < 0 [s]
+  double retrograde_time_fraction = 0;
+  double ring_volume_m3 = 0;  ///< int axial_mean * area at the ring over the wave (< 0: net retrograde) [m^3]
+  double peak_retrograde_speed_m_s = 0;  ///< max over the wave's rows of -axial_mean at the ring [m/s]
   double peak_retrograde_time_s = 0;
   int peak_retrograde_plane = 0;
-  double peak_retrograde_min_speed_m_s = 0;  ///< max over rows and Gaussian planes of -axial_min
+  double peak_retrograde_min_speed_m_s = 0;  ///< max over the wave's rows and Gaussian planes of -axial_min
   double peak_retrograde_min_time_s = 0;
   int peak_retrograde_min_plane = 0;
-  double wave_start_s = 0, wave_end_s = 0;  ///< first Gaussian t_a, last Gaussian t_b [s]
-  long wave_rows = 0;                       ///< rows with wave_start_s <= t <= wave_end_s
-  double retrograde_row_fraction = 0;       ///< of those, the share with ring axial_mean < 0
-  bool pass = false;                        ///< peak_retrograde_speed_m_s > 0
+  double tolerance = 0;  ///< smallest retrograde_time_fraction
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
+};
+
+/// The pyloric band over the hold, and whether the grid resolves the pylorus.
+struct PylorusObservation {
+  int plane = 0;                            ///< the schedule's "hold" plane (0: none, nothing judged)
+  double hold_start_s = 0, hold_end_s = 0;  ///< t_hold + settling .. last row [s]
+  double rest_area_m2 = 0;                  ///< area in row 0 [m^2]
+  double diameter_m = 0;                    ///< 2 sqrt(rest area / pi) [m]
+  double kernel_support_m = 0;              ///< kernel width * h [m]
+  bool resolved = false;                    ///< kernel_support_m < diameter_m
+  double mean_relative_area = 0;            ///< dt-weighted mean of A/A(0) over the hold [-]
+  std::optional<SectionAreaReference> reference;
+  double static_relative_area = 0;  ///< reference static / rest area [-]
+  double closure_error = 0;         ///< |(1 - mean) - (1 - static)| / (1 - static) [-]
+  double tolerance = 0;
+  Verdict verdict = Verdict::NotJudged;
+  std::string reason;
+};
+
+/// One flux identity over the hold: the time integral of a flux against a volume change.
+struct FluxBalance {
+  std::string name;          ///< e.g. "pyloric section flux vs outflow"
+  std::string flux_label;    ///< what was integrated
+  std::string target_label;  ///< what it should equal
+  double flux_integral_m3 = 0, target_m3 = 0;
+  double error_relative = 0;  ///< |flux - target| / max(|flux|, |target|) (0 if both 0)
+  double tolerance = 0;
+  Verdict verdict = Verdict::NotJudged;
+  std::string reason;
+};
+
+struct FluxObservation {
+  double t_start_s = 0, t_end_s = 0;  ///< the hold [s]
+  std::vector<FluxBalance> balances;
+  Verdict verdict = Verdict::NotJudged;  ///< Fail if one fails, Pass if all judged pass
+  std::string reason;
 };
 
 struct OutflowObservation {
   double initial_volume_m3 = 0, final_volume_m3 = 0, volume_change_m3 = 0;
-  double outflow_m3 = 0;              ///< cumulative outflow of the last row [m^3]
-  double outflow_fraction = 0;        ///< outflow_m3 / initial_volume_m3
-  double balance_error_m3 = 0;        ///< |volume_change + outflow|
-  double balance_error_relative = 0;  ///< ... / max(|volume_change|, |outflow|) (0 if both 0)
-  double balance_error_relative_to_initial_volume = 0;
-  double balance_tolerance = 0;
-  bool pass = false;  ///< outflow > 0 and balance_error_relative <= tolerance
+  double outflow_m3 = 0;            ///< cumulative outflow of the last row [m^3]
+  double max_outflow_m3 = 0;        ///< max over time of the cumulative outflow [m^3]
+  double outflow_fraction = 0;      ///< outflow_m3 / initial_volume_m3
+  double max_balance_error_m3 = 0;  ///< max over time of |V(t) - V(0) + Q(t)| [m^3]
+  double max_balance_error_time_s = 0;
+  double max_balance_error_relative = 0;  ///< ... / max_outflow_m3 (infinite if no outflow)
+  double end_balance_error_relative = 0;  ///< |V(end) - V(0) + Q(end)| / max_outflow_m3
+  double tolerance = 0;
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
+};
+
+struct WallObservation {
+  double max_J_deviation_p01 = 0, max_J_deviation_p50 = 0, max_J_deviation_p99 = 0;  ///< over time
+  double max_J_deviation_p99_time_s = 0;
+  double min_det_F = 0, min_det_F_time_s = 0;
+  double tolerance = 0;  ///< largest max_J_deviation_p99
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
+};
+
+/// E = kinetic + elastic; W_act = int activation power; D = -int viscous power (trapezoid);
+/// residual = E - E(0) - W_act + D.
+struct EnergyObservation {
+  double initial_energy_J = 0, final_energy_J = 0;
+  double final_activation_work_J = 0, max_activation_work_J = 0;
+  double final_viscous_dissipation_J = 0;
+  double final_residual_J = 0;
+  double max_abs_residual_J = 0, max_abs_residual_time_s = 0;
+  double max_abs_residual_relative = 0;  ///< / max_activation_work_J
+  double tolerance = 0;
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
 };
 
 struct PhysicalObservation {
   bool all_finite = false;  ///< every value of the run's columns
   long rows_with_inverted_elements = 0;
   double max_inverted_elements = 0;
-  double min_det_F = 0, min_det_F_time_s = 0;
-  double max_total_energy_J = 0, max_total_energy_time_s = 0;  ///< elastic + structure KE + fluid KE
+  double max_total_energy_J = 0, max_total_energy_time_s = 0;  ///< elastic + fluid KE
   double final_total_energy_J = 0;
-  bool pass = false;  ///< finite, no inverted element, min det F > 0, energy finite
+  Verdict verdict = Verdict::Fail;
+  std::string reason;
 };
 
 struct CostReport {
@@ -155,31 +265,40 @@ struct PeristalsisReport {
   std::string dir;
   long rows = 0;
   double final_time_s = 0;
+  double h_m = 0;
   TravelObservation travel;
   JetObservation jet;
+  FluxObservation flux;
+  PylorusObservation pylorus;
   OutflowObservation outflow;
+  WallObservation wall;
+  EnergyObservation energy;
   PhysicalObservation physical;
   CostReport cost;
-  bool pass() const { return travel.pass && jet.pass && outflow.pass && physical.pass; }
+  /// The observations' verdicts in summary order.
+  std::vector<Verdict> verdicts() const;
+  /// Fail if any failed, else NotJudged if any was not judged, else Pass.
+  Verdict overall() const;
 };
 
-/// Computes the four observations and the cost.
+/// Computes the observations and the cost.
 ///
 /// Inputs:
-///   run       the run's columns (read_peristalsis_run, or built by hand), at least one row
-///   schedule  the activation schedule the run used; its Gaussian planes are "the wave"
-///   tol       pass thresholds
+///   run    the run's columns (read_peristalsis_run, or built by hand), at least one row
+///   setup  the run's schedule, h and plane frames (report_setup, or built by hand); planes
+///          missing from setup.planes get no position and the speed is not judged
+///   tol    thresholds
 /// Outputs:
 ///   returns the report; relative areas are A(t)/A(row 0) per plane.
 /// Throws std::invalid_argument if the columns differ in length or are empty, and
 ///   std::runtime_error if sections.csv has none of the schedule's Gaussian planes or a
-///   Gaussian plane's area in row 0 is not positive (its relative area would be undefined).
-PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ActivationSchedule& schedule,
+///   Gaussian or hold plane's area in row 0 is not positive (its relative area would be undefined).
+PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ReportSetup& setup,
                                              const ReportTolerances& tol = {});
 
-/// Writes out_dir/summary.md (tables per observation, pass/fail, cost) and out_dir/summary.json
-/// (the same numbers; keys snake_case with the unit in the name), each written to
-/// "<path>.tmp" and renamed so a reader never sees half a file.
+/// Writes out_dir/summary.md (one verdict line per observation, then the tables, then the
+/// cost) and out_dir/summary.json (the same numbers, SI, keys snake_case with the unit in the
+/// name), each through core::write_atomically.
 ///
 /// Inputs:
 ///   report   from compute_peristalsis_report
