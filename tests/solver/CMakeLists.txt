@@ -16,7 +16,8 @@ target_link_libraries(test_solver_output PRIVATE ${VTK_LIBRARIES})
 
 # Example 1 end to end at the smoke preset (8 mm mesh, h = 7 mm; ~3 min on 2 cores): the
 # fixture runs the real pipeline (stomach-geom, fiber-assign, gisim run, gisim report) into
-# the build tree, the test checks the paper's observations in its summary.json.
+# the build tree; the test checks the verdicts of its summary.json and that copies of the
+# run made wrong on purpose fail.
 set(PERISTALSIS_SMOKE_RESULTS ${CMAKE_BINARY_DIR}/test-output)
 add_test(NAME peristalsis_smoke_run
   COMMAND sh -c "rm -rf '${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke' && \
@@ -26,7 +27,7 @@ add_test(NAME peristalsis_smoke_run
 set_tests_properties(peristalsis_smoke_run PROPERTIES FIXTURES_SETUP peristalsis_smoke TIMEOUT 900
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_executable(test_solver_peristalsis_smoke test_peristalsis_smoke.cpp)
-target_link_libraries(test_solver_peristalsis_smoke PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_solver_peristalsis_smoke PRIVATE gisim_solver GTest::gtest_main)
 target_compile_definitions(test_solver_peristalsis_smoke PRIVATE
   GISIM_PERISTALSIS_SMOKE="${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke")
 gtest_discover_tests(test_solver_peristalsis_smoke DISCOVERY_TIMEOUT 60

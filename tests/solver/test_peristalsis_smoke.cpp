@@ -1,70 +1,248 @@
 // Example 1 end to end at the smoke preset (pipelines/peristalsis.mk, PRESET=smoke: 8 mm
-// mesh, h = 7 mm): the summary.json that `gisim report` wrote for the run the
-// peristalsis_smoke_run fixture made. The paper's observations (section 4.1):
-//  1. the contraction travels plane by plane in step with Table 2;
-//  2. the mean axial velocity at the contracting ring points back toward the fundus;
-//  3. the pylorus is not fully closed: a small volume leaves, and it accounts for the cavity's
-//     volume loss (the 2% balance needs a finer grid: the pyloric canal is ~2 cells wide here;
-//     StructureRun.ActivatedTubeRunsWritesEverythingAndRestartsBitForBit asserts it at 3.3
-//     cells per radius);
-//  4. nothing unphysical.
+// mesh, h = 7 mm), on the run the peristalsis_smoke_run fixture made:
+//  - the summary.json that `gisim report` wrote: what this grid can judge passes (the wave
+//    travels at the schedule's speed, a retrograde jet, det F, the energy budget, nothing
+//    unphysical), and what it cannot is NOT JUDGED, not passed: the IB kernel (4h = 2.8 cm)
+//    is wider than the 1.6 cm pylorus, so the outflow and the pyloric flux are unresolved;
+//  - copies of the run's CSVs made wrong on purpose (a frozen wall, a reversed jet, a wave
+//    running backwards, a doubled activation power, a soft wall, a flipped outflow, a leak):
+//    each fails its check.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
+
+#include "libsolver/analysis/peristalsis_report.hpp"
+
+using namespace gisim::solver;
+namespace fs = std::filesystem;
 
 namespace {
 
+const std::string kResults = GISIM_PERISTALSIS_SMOKE;
+const std::string kRun = kResults + "/run";
+
 nlohmann::json summary() {
-  std::ifstream in(std::string(GISIM_PERISTALSIS_SMOKE) + "/summary.json");
+  std::ifstream in(kResults + "/summary.json");
   EXPECT_TRUE(in.good()) << "no summary.json: did the peristalsis_smoke_run fixture run?";
   return nlohmann::json::parse(in);
 }
 
+std::string verdict(const nlohmann::json& observation) { return observation.at("verdict").get<std::string>(); }
+
+/// The smoke run's case, read once (it validates the mesh).
+const ReportSetup& smoke_setup() {
+  static const ReportSetup s = report_setup(load_run_case(kRun));
+  return s;
+}
+
+/// How a copy differs from the run: header names renamed, and the values of selected
+/// columns edited (x the value, x0 the column's row-0 value).
+struct Perturbation {
+  std::function<std::string(const std::string&)> rename = [](const std::string& n) { return n; };
+  std::function<bool(const std::string&)> select = [](const std::string&) { return false; };
+  std::function<double(double x, double x0)> edit = [](double x, double) { return x; };
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  return out;
+}
+
+void copy_csv(const fs::path& from, const fs::path& to, const Perturbation& p) {
+  std::ifstream in(from);
+  std::ofstream out(to);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> names = split(line);
+  for (std::size_t c = 0; c < names.size(); ++c) out << (c ? "," : "") << p.rename(names[c]);
+  out << "\n";
+  std::vector<double> first(names.size());
+  for (bool row0 = true; std::getline(in, line); row0 = false) {
+    std::vector<std::string> fields = split(line);
+    for (std::size_t c = 0; c < fields.size() && c < names.size(); ++c) {
+      if (!p.select(names[c])) continue;
+      const double x = std::stod(fields[c]);
+      if (row0) first[c] = x;
+      std::ostringstream o;
+      o.precision(17);
+      o << p.edit(x, first[c]);
+      fields[c] = o.str();
+    }
+    for (std::size_t c = 0; c < fields.size(); ++c) out << (c ? "," : "") << fields[c];
+    out << "\n";
+  }
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("gisim_smoke_" + name + "_" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+/// The report of a copy of the smoke run with `diag` applied to diagnostics.csv and `sec` to
+/// sections.csv.
+PeristalsisReport perturbed(const std::string& name, const Perturbation& diag, const Perturbation& sec,
+                            const ReportSetup& setup = smoke_setup()) {
+  const TempDir dir(name);
+  copy_csv(fs::path(kRun) / "diagnostics.csv", dir.path / "diagnostics.csv", diag);
+  copy_csv(fs::path(kRun) / "sections.csv", dir.path / "sections.csv", sec);
+  return compute_peristalsis_report(read_peristalsis_run(dir.path.string()), setup);
+}
+
+bool starts_ends(const std::string& n, const std::string& pre, const std::string& post) {
+  return n.size() > pre.size() + post.size() && n.compare(0, pre.size(), pre) == 0 &&
+         n.compare(n.size() - post.size(), post.size(), post) == 0;
+}
+bool is_area(const std::string& n) { return starts_ends(n, "area_", "_m2"); }
+bool is_axial(const std::string& n) { return starts_ends(n, "axial_", "_m_s"); }
+Perturbation scale(const std::string& column, double factor) {
+  Perturbation p;
+  p.select = [column](const std::string& n) { return n == column; };
+  p.edit = [factor](double x, double) { return factor * x; };
+  return p;
+}
+
 }  // namespace
 
-TEST(PeristalsisSmoke, ContractionTravelsInStepWithTheSchedule) {
+TEST(PeristalsisSmoke, ContractionTravelsAtTheScheduleSpeed) {
   const auto t = summary().at("contraction_travels");
   RecordProperty("timed_planes", t.at("timed_planes").get<int>());
   RecordProperty("max_abs_lag_s", std::to_string(t.at("max_abs_lag_s").get<double>()));
-  EXPECT_TRUE(t.at("pass").get<bool>());
-  EXPECT_GE(t.at("timed_planes").get<int>(), 5);  // planes 6-11 narrow by 10-38% at this grid
-  // The ring visits the Gaussian planes in order, body to pylorus.
-  int previous = 0;
-  for (const auto& r : t.at("ring")) {
-    EXPECT_GT(r.at("plane").get<int>(), previous);
-    previous = r.at("plane").get<int>();
+  RecordProperty("speed_ratio", std::to_string(t.at("speed_ratio").get<double>()));
+  EXPECT_EQ(verdict(t), "PASS") << t.at("reason");
+  EXPECT_GE(t.at("timed_planes").get<int>(), 5);            // planes 6-11 narrow by 8-40% at this grid
+  EXPECT_NEAR(t.at("speed_ratio").get<double>(), 1, 0.05);  // measured 1.01
+  // At each Gaussian plane's t_avg that plane is the ring (the narrowest). In between the ring
+  // can flicker: plane 11 beside the held pylorus is already narrowed before its window.
+  for (const auto& p : t.at("planes")) {
+    const double t_avg = p.at("t_avg_s").get<double>();
+    int ring = 0;
+    for (const auto& r : t.at("ring"))
+      if (r.at("t_start_s").get<double>() <= t_avg && t_avg <= r.at("t_end_s").get<double>())
+        ring = r.at("plane").get<int>();
+    EXPECT_EQ(ring, p.at("plane").get<int>()) << "at t = " << t_avg << " s";
   }
 }
 
 TEST(PeristalsisSmoke, RetrogradeJetAtTheContractingRing) {
   const auto j = summary().at("retrograde_jet");
+  RecordProperty("retrograde_time_fraction", std::to_string(j.at("retrograde_time_fraction").get<double>()));
   RecordProperty("peak_retrograde_speed_m_s", std::to_string(j.at("peak_retrograde_speed_m_s").get<double>()));
-  EXPECT_TRUE(j.at("pass").get<bool>());
-  EXPECT_GT(j.at("peak_retrograde_speed_m_s").get<double>(), 0.005);  // cm/s jets, not noise
-  EXPECT_GT(j.at("retrograde_row_fraction").get<double>(), 0.5);      // during most of the wave
+  EXPECT_EQ(verdict(j), "PASS") << j.at("reason");
+  EXPECT_GT(j.at("peak_retrograde_speed_m_s").get<double>(), 0.01);  // cm/s jets, not noise (measured 4 cm/s)
+  EXPECT_GT(j.at("retrograde_time_fraction").get<double>(), 0.6);    // measured 0.71
 }
 
-TEST(PeristalsisSmoke, PylorusLetsASmallVolumeOutThatAccountsForTheCavityLoss) {
-  const auto o = summary().at("pylorus_open");
-  const double outflow = o.at("outflow_m3").get<double>(), dV = o.at("volume_change_m3").get<double>();
-  RecordProperty("outflow_fraction_of_initial_volume",
-                 std::to_string(o.at("outflow_fraction_of_initial_volume").get<double>()));
-  RecordProperty("balance_error_relative", std::to_string(o.at("balance_error_relative").get<double>()));
-  EXPECT_GT(outflow, 0);
-  EXPECT_LT(o.at("outflow_fraction_of_initial_volume").get<double>(), 0.01);  // "a small amount"
-  EXPECT_LT(dV, 0);
-  // The outflow explains most of the loss: a cap flux of the wrong sign or a missing cap
-  // would leave an error of at least the outflow itself.
-  EXPECT_LT(std::abs(dV + outflow), 0.5 * outflow);
+TEST(PeristalsisSmoke, OutflowAndPyloricFluxAreNotJudgedAtThisGrid) {
+  const auto s = summary();
+  const auto o = s.at("outflow_volume_balance");
+  EXPECT_EQ(verdict(o), "NOT JUDGED");
+  EXPECT_FALSE(o.at("resolved").get<bool>());
+  EXPECT_NE(o.at("reason").get<std::string>().find(
+                "outflow unresolved (kernel 4h = 2.8 cm wider than the pylorus d = 1.59 cm)"),
+            std::string::npos)
+      << o.at("reason");
+  EXPECT_EQ(verdict(s.at("flux_balance")), "NOT JUDGED");
+  // What is measured is still reported: a small volume leaves.
+  EXPECT_GT(o.at("outflow_m3").get<double>(), 0);
+  EXPECT_LT(o.at("outflow_fraction_of_initial_volume").get<double>(), 0.01);
+  EXPECT_NE(s.at("verdict").get<std::string>(), "PASS");  // not judged is not a pass
 }
 
-TEST(PeristalsisSmoke, NothingUnphysical) {
-  const auto p = summary().at("nothing_unphysical");
-  EXPECT_TRUE(p.at("pass").get<bool>());
+TEST(PeristalsisSmoke, WallAndEnergyBudget) {
+  const auto s = summary();
+  const auto w = s.at("wall_det_F"), e = s.at("energy_budget"), p = s.at("nothing_unphysical");
+  RecordProperty("max_J_deviation_p99", std::to_string(w.at("max_J_deviation_p99").get<double>()));
+  RecordProperty("energy_residual_relative", std::to_string(e.at("max_abs_residual_relative").get<double>()));
+  EXPECT_EQ(verdict(w), "PASS") << w.at("reason");
+  EXPECT_EQ(verdict(e), "PASS") << e.at("reason");
+  EXPECT_EQ(verdict(p), "PASS") << p.at("reason");
   EXPECT_EQ(p.at("rows_with_inverted_elements").get<int>(), 0);
-  EXPECT_GT(p.at("min_det_F").get<double>(), 0.5);
-  // Bounded energy: the wave ends with the wall relaxing, so the final total energy is well
-  // below its peak.
-  EXPECT_LT(p.at("final_total_energy_J").get<double>(), 0.5 * p.at("max_total_energy_J").get<double>());
+  // The scheme only removes energy: the residual at the end is a loss.
+  EXPECT_LT(e.at("final_residual_J").get<double>(), 0);
+}
+
+TEST(PeristalsisSmoke, CopyOfTheRunGivesTheSummarysVerdicts) {
+  const PeristalsisReport rep = perturbed("copy", {}, {});
+  const auto s = summary();
+  EXPECT_EQ(to_string(rep.travel.verdict), verdict(s.at("contraction_travels")));
+  EXPECT_EQ(to_string(rep.jet.verdict), verdict(s.at("retrograde_jet")));
+  EXPECT_EQ(to_string(rep.outflow.verdict), verdict(s.at("outflow_volume_balance")));
+  EXPECT_EQ(to_string(rep.energy.verdict), verdict(s.at("energy_budget")));
+  EXPECT_NEAR(rep.energy.max_abs_residual_relative, s.at("energy_budget").at("max_abs_residual_relative").get<double>(),
+              1e-9);
+}
+
+TEST(PeristalsisSmoke, FrozenWallFailsTheTravelCheck) {
+  Perturbation frozen;
+  frozen.select = is_area;
+  frozen.edit = [](double, double x0) { return x0; };
+  const auto& tr = perturbed("frozen", {}, frozen).travel;
+  EXPECT_EQ(tr.timed_planes, 0);
+  EXPECT_EQ(tr.verdict, Verdict::Fail) << tr.reason;
+}
+
+TEST(PeristalsisSmoke, WaveRunningBackwardsFailsTheTravelCheck) {
+  // Plane p's area is plane (15 - p)'s: the rings contract from the pylorus to the body.
+  Perturbation backwards;
+  backwards.rename = [](const std::string& n) {
+    for (int p = 4; p <= 11; ++p)
+      if (n == "area_" + std::to_string(p) + "_m2") return "area_" + std::to_string(15 - p) + "_m2";
+    return n;
+  };
+  const auto& tr = perturbed("backwards", {}, backwards).travel;
+  EXPECT_EQ(tr.verdict, Verdict::Fail) << tr.reason;
+  EXPECT_FALSE(tr.times_increasing);
+}
+
+TEST(PeristalsisSmoke, ReversedJetFails) {
+  Perturbation reversed;
+  reversed.select = is_axial;
+  reversed.edit = [](double x, double) { return -x; };
+  const auto& jet = perturbed("reversed_jet", {}, reversed).jet;
+  EXPECT_LT(jet.retrograde_time_fraction, 0.5);
+  EXPECT_GT(jet.ring_volume_m3, 0);
+  EXPECT_EQ(jet.verdict, Verdict::Fail) << jet.reason;
+}
+
+TEST(PeristalsisSmoke, DoubledActivationPowerFailsTheEnergyBudget) {
+  const auto& en = perturbed("activation_x2", scale("activation_power_W", 2), {}).energy;
+  RecordProperty("doubled_residual_relative", std::to_string(en.max_abs_residual_relative));
+  EXPECT_GT(en.max_abs_residual_relative, 0.5);
+  EXPECT_EQ(en.verdict, Verdict::Fail) << en.reason;
+}
+
+TEST(PeristalsisSmoke, SofterWallFailsTheDetFBound) {
+  const auto& wall = perturbed("soft", scale("J_deviation_p99", 2.5), {}).wall;
+  EXPECT_EQ(wall.verdict, Verdict::Fail) << wall.reason;
+}
+
+TEST(PeristalsisSmoke, FlippedOutflowAndLeakFailWhereTheGridResolvesThePylorus) {
+  Perturbation flipped;
+  flipped.select = [](const std::string& n) { return n == "outflow_m3" || n == "outflow_rate_m3_s"; };
+  flipped.edit = [](double x, double) { return -x; };
+  Perturbation leak = flipped;
+  leak.edit = [](double, double) { return 0.0; };
+  // At h = 7 mm: not judged, never passed.
+  EXPECT_EQ(perturbed("flipped", flipped, {}).outflow.verdict, Verdict::NotJudged);
+  // The same columns judged as if h were 1 mm (kernel 4 mm < d = 1.6 cm).
+  ReportSetup fine = smoke_setup();
+  fine.h_m = 1e-3;
+  const PeristalsisReport f = perturbed("flipped_fine", flipped, {}, fine);
+  EXPECT_EQ(f.outflow.verdict, Verdict::Fail) << f.outflow.reason;
+  const PeristalsisReport l = perturbed("leak_fine", leak, {}, fine);
+  EXPECT_EQ(l.outflow.verdict, Verdict::Fail) << l.outflow.reason;
 }
