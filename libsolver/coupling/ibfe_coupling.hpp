@@ -98,6 +98,15 @@ class IBFECoupling : public ForceSource {
   const geom::Points3& midpoint_positions() const { return x_half_; }
   const MacInteraction& interaction() const { return interaction_; }
 
+  /// The last step's coupling power, both sides of the identity that adjoint spreading and
+  /// interpolation give: on the fluid, sum over the unknown faces of the spread force density
+  /// times `average` (the velocity move() was given) times h^3 [W]; on the structure, the
+  /// midpoint nodal force G (elastic and load, at X^{n+1/2}) dotted with U^{n+1/2} [W]. They
+  /// agree up to the projection solves' tolerance; G . U is also what the elastic energy
+  /// loses to the motion over the step (midpoint rule).
+  double fluid_force_power(const FaceField& average) const;
+  double structure_force_power() const { return (nodal_force_.array() * u_.array()).sum(); }
+
   /// Elastic energy [J] at the current positions and structure kinetic energy [J] with density
   /// rho (consistent or lumped mass as configured).
   double elastic_energy() const { return structure_.energy(x_); }

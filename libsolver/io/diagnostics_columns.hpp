@@ -41,6 +41,10 @@ inline constexpr Name elastic_energy{"elastic_energy_J", "J"};
 inline constexpr Name structure_max_speed{"structure_max_speed_m_s", "m/s"};
 /// sum_e V_e dpsi/dlambda dlambda/dt: the rate at which the activation changes the stored energy.
 inline constexpr Name activation_power{"activation_power_W", "W"};
+/// The step's coupling power on the fluid (spread force . midpoint fluid velocity) and on the
+/// structure (midpoint nodal force . U^{n+1/2}); equal when spreading and interpolation are adjoint.
+inline constexpr Name fluid_force_power{"fluid_force_power_W", "W"};
+inline constexpr Name structure_force_power{"structure_force_power_W", "W"};
 inline constexpr Name min_J{"min_J", "1"};
 /// Percentiles over the elements of |det F - 1| (local volume change of the wall).
 inline constexpr Name J_deviation_p01{"J_deviation_p01", "1"};
@@ -49,11 +53,13 @@ inline constexpr Name J_deviation_p99{"J_deviation_p99", "1"};
 inline constexpr Name inverted_elements{"inverted_elements", ""};
 inline constexpr Name interaction_points{"interaction_points", ""};
 
-// sections.csv: step, t_s, then four columns per plane.
+// sections.csv: step, t_s, then five columns per plane.
 inline std::string section_area(int plane) { return "area_" + std::to_string(plane) + "_m2"; }
 inline std::string section_axial_mean(int plane) { return "axial_mean_" + std::to_string(plane) + "_m_s"; }
 inline std::string section_axial_min(int plane) { return "axial_min_" + std::to_string(plane) + "_m_s"; }
 inline std::string section_axial_max(int plane) { return "axial_max_" + std::to_string(plane) + "_m_s"; }
+/// Volume of the cavity beyond the plane (toward the pylorus).
+inline std::string section_distal_volume(int plane) { return "distal_volume_" + std::to_string(plane) + "_m3"; }
 inline constexpr const char* section_area_prefix = "area_";
 inline constexpr const char* section_area_suffix = "_m2";
 

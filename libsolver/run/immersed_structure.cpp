@@ -19,9 +19,12 @@ ImmersedStructure::ImmersedStructure(const StructureSettings& settings, FlowSolv
   const double h = fluid.grid().h;
   if (!settings.cavity_layers.empty()) {
     cavity_ = std::make_unique<CavityMonitor>(mesh_.mesh, settings.cavity_layers, h, settings.mesh);
-    if (!settings.sections.empty())
+    if (!settings.sections.empty()) {
       sections_ = std::make_unique<SectionMonitor>(geom::read_planes_file(settings.sections).planes, cavity_->wall(),
                                                    mesh_.mesh.nodes, h);
+      distal_ = std::make_unique<DistalVolumeMonitor>(sections_->planes(), cavity_->wall(), cavity_->rims(),
+                                                      mesh_.mesh.nodes);
+    }
   } else if (!settings.sections.empty()) {
     throw std::runtime_error(settings.mesh +
                              ": structure.sections needs structure.cavity_layers (the wall the sections cut)");
@@ -65,6 +68,8 @@ void ImmersedStructure::spread_midpoint_force(double dt) {
 BodyStepReport ImmersedStructure::move(double dt, const FaceField& average_fluid_velocity) {
   const IBFEStepReport report = coupling_->move(dt, average_fluid_velocity);
   interaction_points_ = report.interaction_points;
+  fluid_force_power_ = coupling_->fluid_force_power(average_fluid_velocity);
+  structure_force_power_ = coupling_->structure_force_power();
   if (cavity_) {
     outflow_rate_ = cavity_->outflow_rate(coupling_->midpoint_positions(), coupling_->velocities(),
                                           average_fluid_velocity, coupling_->interaction());
@@ -92,6 +97,8 @@ std::vector<CsvColumn> ImmersedStructure::diagnostics_columns() {
       csv_column(col::structure_max_speed,
                  [this](std::ostream& o) { o << coupling_->velocities().rowwise().norm().maxCoeff(); }),
       csv_column(col::activation_power, [this](std::ostream& o) { o << activation_power_; }),
+      csv_column(col::fluid_force_power, [this](std::ostream& o) { o << fluid_force_power_; }),
+      csv_column(col::structure_force_power, [this](std::ostream& o) { o << structure_force_power_; }),
       csv_column(col::min_J, [this](std::ostream& o) { o << health_.min_J; }),
       csv_column(col::J_deviation_p01, [this](std::ostream& o) { o << J_deviation_percentiles_[0]; }),
       csv_column(col::J_deviation_p50, [this](std::ostream& o) { o << J_deviation_percentiles_[1]; }),
@@ -118,10 +125,13 @@ std::vector<BodyTable> ImmersedStructure::tables() {
         {columns::section_axial_min(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_min; }});
     t.columns.push_back(
         {columns::section_axial_max(i), "m/s", [this, k](std::ostream& o) { o << section_values_[k].axial_max; }});
+    t.columns.push_back(
+        {columns::section_distal_volume(i), "m^3", [this, k](std::ostream& o) { o << distal_volumes_[k]; }});
   }
   // The current state's fluid velocity: after a step its ghosts are filled.
   t.prepare = [this] {
     sections_->measure(coupling_->positions(), fluid_.state().velocity, coupling_->interaction(), section_values_);
+    distal_->measure(coupling_->positions(), distal_volumes_);
   };
   return {t};
 }

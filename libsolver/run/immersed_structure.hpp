@@ -13,6 +13,7 @@
 #include "libsolver/case/case.hpp"
 #include "libsolver/coupling/ibfe_coupling.hpp"
 #include "libsolver/monitor/cavity_monitor.hpp"
+#include "libsolver/monitor/distal_volume.hpp"
 #include "libsolver/monitor/section_monitor.hpp"
 #include "libsolver/run/immersed_body.hpp"
 #include "libsolver/structure/boundary_faces.hpp"
@@ -74,15 +75,18 @@ class ImmersedStructure final : public ImmersedBody {
   std::unique_ptr<IBFECoupling> coupling_;
   std::unique_ptr<CavityMonitor> cavity_;
   std::unique_ptr<SectionMonitor> sections_;
+  std::unique_ptr<DistalVolumeMonitor> distal_;
   std::vector<StructureFace> boundary_;
   double outflow_rate_ = 0;                          ///< [m^3/s], the last step's
   double outflow_volume_ = 0;                        ///< [m^3] since t = 0
   ElementHealth health_;                             ///< min det F and inverted elements at the current positions
   std::array<double, 3> J_deviation_percentiles_{};  ///< P1, P50, P99 of |J - 1| over the elements
   double activation_power_ = 0;                      ///< [W] at the current state
-  Eigen::Index interaction_points_ = 0;              ///< of the last step (0 before the first)
+  double fluid_force_power_ = 0, structure_force_power_ = 0;  ///< [W] over the last step (0 before it)
+  Eigen::Index interaction_points_ = 0;                       ///< of the last step (0 before the first)
   Eigen::VectorXd lambda_, lambda_rate_, J_, stretch_, J_deviation_;
   std::vector<SectionMeasure> section_values_;
+  std::vector<double> distal_volumes_;
 };
 
 }  // namespace gisim::solver
