@@ -1,5 +1,5 @@
 # Example 1 of Acharya et al. end to end: gastric peristalsis in the closed stomach.
-#   make -C pipelines peristalsis [PRESET=demo|standard|paper]
+#   make -C pipelines peristalsis [PRESET=demo|standard|paper|smoke] [MARGIN_CELLS=N] [READING=literal]
 # Chain (each a file target on its inputs, so editing one parameter file re-runs only the
 # stages after it):
 #   1. geometry  stomach-geom: the stomach alone (dome closed, open only at the duodenal end
@@ -12,30 +12,58 @@
 #                case.json has not changed since
 #   5. report    summary.md/json (the paper's observations, the cost), plots and the six
 #                Figure 7 stages as PNGs (gnuplot, no display needed)
-# Presets: demo (6 mm mesh, h = 5 mm; the default pipeline, ~10 min on 2 cores), standard
-# (3 mm mesh, h = 2.5 mm), paper (2 mm mesh, h = 1.5 mm, the published grid spacing).
+# Presets: smoke (8 mm mesh, h = 7 mm; the test suite), demo (6 mm mesh, h = 5 mm; the default
+# pipeline), standard (3 mm mesh, h = 2.5 mm), paper (2 mm mesh, h = 1.5 mm: our choice, the
+# paper does not state its grid spacing).
+# Variants share their preset's geometry and fibers (the same mesh, so only the named parameter
+# differs) and run in results/peristalsis/<preset>[_margin<N>][_literal]:
+#   MARGIN_CELLS=N   the fluid box's margin around the stomach, N cells (the presets use 3 or 4)
+#   READING=literal  the paper's activation formula as printed (sigma = 1 at all times) instead
+#                    of the window reading its prose describes (data/activation_table2*.json)
 PRESET ?= demo
 PERISTALSIS_PRESETS := demo standard paper smoke
 ifeq ($(filter $(PRESET),$(PERISTALSIS_PRESETS)),)
 $(error PRESET=$(PRESET): allowed presets are $(PERISTALSIS_PRESETS))
 endif
-PERI_DIR      := $(RESULTS)/peristalsis/$(PRESET)
+MARGIN_CELLS ?=
+READING      ?= window
+ifeq ($(filter $(READING),window literal),)
+$(error READING=$(READING): allowed readings are window literal)
+endif
+ifneq ($(MARGIN_CELLS),)
+ifeq ($(shell echo '$(MARGIN_CELLS)' | grep -Ex '[1-9][0-9]?'),)
+$(error MARGIN_CELLS=$(MARGIN_CELLS): allowed is a whole number of cells from 1 to 99)
+endif
+endif
+PERI_VARIANT  := $(PRESET)$(if $(MARGIN_CELLS),_margin$(MARGIN_CELLS))$(if $(filter literal,$(READING)),_literal)
+PERI_GEOM     := $(RESULTS)/peristalsis/$(PRESET)
+PERI_DIR      := $(RESULTS)/peristalsis/$(PERI_VARIANT)
 PERI_PRESET   := $(DATA)/peristalsis/$(PRESET)
 PERI_SIM      := $(PERI_DIR)/run
 PERI_PICTURES := $(PERI_DIR)/pictures
+PERI_SCHEDULE := $(DATA)/activation_table2$(if $(filter literal,$(READING)),_literal).json
+# The preset's case with the variant's changes: the margin in metres (cells times the preset's
+# spacing) and the schedule file.
+PERI_CASE_EDITS := -e 's|@RUN@|$(PERI_GEOM)|g' -e 's|@DATA@|$(DATA)|g' \
+  -e 's|$(DATA)/activation_table2.json|$(PERI_SCHEDULE)|'
+ifneq ($(MARGIN_CELLS),)
+PERI_SPACING := $(shell sed -nE 's/.*"spacing": *([0-9.eE+-]+).*/\1/p' $(PERI_PRESET).case.json)
+PERI_CASE_EDITS += -e 's|"margin": *[0-9.eE+-]*|"margin": $(shell awk 'BEGIN { printf "%.6g", $(MARGIN_CELLS) * $(PERI_SPACING) }')|'
+endif
 
-$(PERI_DIR)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(BIN)/stomach-geom
+$(PERI_GEOM)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(BIN)/stomach-geom
 	$(BIN)/stomach-geom --params $(DATA)/stomach.json --set-file $(PERI_PRESET).geometry.json --model stomach \
-	  --out $(PERI_DIR)/geometry --quiet
+	  --out $(PERI_GEOM)/geometry --quiet
 
-$(PERI_DIR)/fibers/stomach_fibers.vtu: $(PERI_DIR)/geometry/stomach.msh $(BIN)/fiber-assign $(DATA)/fibers.json $(DATA)/lm_guide_curves.json
-	$(BIN)/fiber-assign --mesh $< --planes $(PERI_DIR)/geometry/planes.json --params $(DATA)/fibers.json \
-	  --guide-curves $(DATA)/lm_guide_curves.json --out $(PERI_DIR)/fibers --quiet
+$(PERI_GEOM)/fibers/stomach_fibers.vtu: $(PERI_GEOM)/geometry/stomach.msh $(BIN)/fiber-assign $(DATA)/fibers.json $(DATA)/lm_guide_curves.json
+	$(BIN)/fiber-assign --mesh $< --planes $(PERI_GEOM)/geometry/planes.json --params $(DATA)/fibers.json \
+	  --guide-curves $(DATA)/lm_guide_curves.json --out $(PERI_GEOM)/fibers --quiet
 
 # gisim is order-only here: rebuilding the solver does not throw away a finished run.
-$(PERI_DIR)/case.json: $(PERI_PRESET).case.json $(PERI_DIR)/fibers/stomach_fibers.vtu $(DATA)/materials.json \
-                       $(DATA)/activation_table2.json | $(BIN)/gisim
-	sed -e 's|@RUN@|$(PERI_DIR)|g' -e 's|@DATA@|$(DATA)|g' $(PERI_PRESET).case.json > $(PERI_DIR)/case.input.json
+$(PERI_DIR)/case.json: $(PERI_PRESET).case.json $(PERI_GEOM)/fibers/stomach_fibers.vtu $(DATA)/materials.json \
+                       $(PERI_SCHEDULE) | $(BIN)/gisim
+	mkdir -p $(PERI_DIR)
+	sed $(PERI_CASE_EDITS) $(PERI_PRESET).case.json > $(PERI_DIR)/case.input.json
 	$(BIN)/gisim check $(PERI_DIR)/case.input.json > $@.tmp && mv $@.tmp $@ && rm $(PERI_DIR)/case.input.json
 
 # run_summary.json appears only when the run finished, so an interrupted run re-enters here
@@ -61,6 +89,6 @@ $(PERI_PICTURES)/stage_1_pylorus_closed.png: $(PERI_SIM)/run_summary.json $(REPO
 
 .PHONY: peristalsis
 peristalsis: $(PERI_DIR)/summary.md $(PERI_PICTURES)/stage_1_pylorus_closed.png
-	@echo "peristalsis ($(PRESET)): open $(PERI_SIM)/run.pvd in ParaView; summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/"
+	@echo "peristalsis ($(PERI_VARIANT)): open $(PERI_SIM)/run.pvd in ParaView; summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/"
 
 PIPELINE_TARGETS += peristalsis
