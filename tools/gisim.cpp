@@ -3,6 +3,8 @@
 //   gisim run CASE.json [--out DIR] [--restart RUN_DIR|checkpoint.json] [--threads N] [--quiet]
 //   gisim check CASE.json
 //   gisim report RUN_DIR --activation SCHEDULE.json [--out DIR]
+//   gisim schedule SCHEDULE.json [--from 0 --to 4 --step 0.005]
+//   gisim wall-view RUN_DIR --time T --out FILE.dat [--field lambda|J|fiber_stretch]
 //
 // Exit codes: 0 done, 1 bad input (a bad path, an unusable or torn checkpoint set, an output
 // folder another run holds), 2 the run failed (blow-up, a pressure solve far above its
@@ -21,6 +23,8 @@
 
 #include "libsolver/analysis/peristalsis_report.hpp"
 #include "libsolver/case/case.hpp"
+#include "libsolver/io/schedule_table.hpp"
+#include "libsolver/io/wall_view.hpp"
 #include "libsolver/run/simulation.hpp"
 
 namespace {
@@ -93,6 +97,24 @@ int gisim_main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
+  std::string schedule_path;
+  gisim::solver::ScheduleSampling sampling;
+  CLI::App* schedule = app.add_subcommand(
+      "schedule", "print lambda(t) of every plane of an activation schedule as CSV (t_s,lambda_<plane>,...)");
+  schedule->add_option("schedule", schedule_path, "activation schedule (JSON)")->required()->check(CLI::ExistingFile);
+  schedule->add_option("--from", sampling.from, "first time [s]")->capture_default_str();
+  schedule->add_option("--to", sampling.to, "last time [s]")->capture_default_str();
+  schedule->add_option("--step", sampling.step, "time step of the table [s]")->capture_default_str();
+  std::string wall_run, wall_out, wall_field = "lambda";
+  double wall_time = 0;
+  CLI::App* wall = app.add_subcommand(
+      "wall-view", "write the wall's boundary triangles at the structure frame nearest a time, for gnuplot");
+  wall->add_option("run", wall_run, "run folder (structure.pvd, structure_NNNNNN.vtu)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  wall->add_option("--time", wall_time, "time [s]; the nearest frame is used")->required();
+  wall->add_option("--out", wall_out, "output file (.dat: x y z value per corner, [m])")->required();
+  wall->add_option("--field", wall_field, "cell value per triangle: lambda, J or fiber_stretch")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -116,6 +138,23 @@ int gisim_main(int argc, char** argv) {
       std::fprintf(stderr, "gisim: error: %s\n", e.what());
       return 1;
     }
+  }
+
+  // Bad values end in main's handler: core::InputError exits 1, a failed write 2.
+  if (schedule->parsed()) {
+    gisim::solver::write_schedule_csv(std::cout, gisim::solver::ActivationSchedule::load(schedule_path), sampling);
+    std::cout.flush();
+    return std::cout ? 0 : 2;
+  }
+
+  if (wall->parsed()) {
+    const gisim::solver::StructureFrameFile frame = gisim::solver::nearest_structure_frame(wall_run, wall_time);
+    const gisim::solver::WallView view = gisim::solver::read_wall_view(frame.path, wall_field);
+    gisim::solver::write_wall_view_dat(wall_out, view, frame.path);
+    std::printf("gisim wall-view: %s: %s at t = %.6g s, %zu triangles, %s %.4g..%.4g\n", wall_out.c_str(),
+                frame.path.c_str(), view.time, view.faces.size(), wall_field.c_str(),
+                view.value.size() ? view.value.minCoeff() : 0.0, view.value.size() ? view.value.maxCoeff() : 0.0);
+    return 0;
   }
 
   // 2. Read and validate the case.

@@ -1,0 +1,274 @@
+#include "libsolver/io/wall_view.hpp"
+
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "libgeom/core/atomic_file.hpp"
+#include "libgeom/core/json_reader.hpp"
+
+namespace gisim::solver {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr long long kMaxCount = 100'000'000;
+
+[[noreturn]] void refuse(const std::string& path, const std::string& what) {
+  throw core::InputError(path + ": " + what);
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// A whole string as a finite double (std::stod accepts "1.5abc" and throws on "abc").
+bool parse_finite(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && errno == 0 && std::isfinite(v);
+}
+
+// VTK reports a bad file through its error macro, which prints several lines on stderr unless
+// the object has an observer: the observer keeps the first message's text for one error line.
+class VtkErrorText : public vtkCommand {
+ public:
+  static VtkErrorText* New() { return new VtkErrorText; }
+  void Execute(vtkObject*, unsigned long, void* data) override {
+    if (!text.empty() || data == nullptr) return;
+    std::string t = static_cast<const char*>(data);
+    // "ERROR: In FILE, line N\nClass (0x...): message\n\n": keep the message.
+    const std::size_t colon = t.find("): ");
+    if (colon != std::string::npos) t = t.substr(colon + 3);
+    std::replace(t.begin(), t.end(), '\n', ' ');
+    while (!t.empty() && t.back() == ' ') t.pop_back();
+    text = t.empty() ? "VTK reported an error" : t;
+  }
+  std::string text;
+};
+
+// VTK 9.1's XML reader crashes instead of failing on a piece without a PointData element, on
+// two arrays of one name in a data element and on an array type it does not know (see
+// libgeom/io/vtu_io.cpp). A structure frame's schema is fixed, so it is checked by a whitelist:
+// one Piece with PointData, numeric arrays only, names unique per element.
+void check_frame_schema(vtkXMLDataElement* root, const std::string& path) {
+  if (root->GetName() == nullptr || std::string(root->GetName()) != "VTKFile" ||
+      root->GetAttribute("type") == nullptr || std::string(root->GetAttribute("type")) != "UnstructuredGrid")
+    refuse(path, "not a VTK XML unstructured grid (VTKFile type=\"UnstructuredGrid\")");
+  vtkXMLDataElement* grid = root->FindNestedElementWithName("UnstructuredGrid");
+  if (grid == nullptr) refuse(path, "no UnstructuredGrid element");
+  int pieces = 0;
+  for (int i = 0; i < grid->GetNumberOfNestedElements(); ++i)
+    pieces += std::string(grid->GetNestedElement(i)->GetName()) == "Piece";
+  if (pieces != 1) refuse(path, std::to_string(pieces) + " pieces; a structure frame has 1");
+  vtkXMLDataElement* piece = grid->FindNestedElementWithName("Piece");
+  if (piece->FindNestedElementWithName("PointData") == nullptr ||
+      piece->FindNestedElementWithName("CellData") == nullptr)
+    refuse(path, "the piece needs PointData and CellData elements");
+  for (const char* count : {"NumberOfPoints", "NumberOfCells"}) {
+    const char* v = piece->GetAttribute(count);
+    char* end = nullptr;
+    const long long n = v ? std::strtoll(v, &end, 10) : 0;
+    if (v == nullptr || end == v || *end != '\0' || n < 1 || n > kMaxCount)
+      refuse(path,
+             std::string("Piece ") + count + " = " + (v ? v : "(none)") + ": allowed 1.." + std::to_string(kMaxCount));
+  }
+  static const std::set<std::string> numeric = {"Int8",  "UInt8",  "Int16",  "UInt16",  "Int32",
+                                                "Int64", "UInt32", "UInt64", "Float32", "Float64"};
+  std::vector<vtkXMLDataElement*> todo{root};
+  while (!todo.empty()) {
+    vtkXMLDataElement* e = todo.back();
+    todo.pop_back();
+    std::set<std::string> names;
+    for (int i = 0; i < e->GetNumberOfNestedElements(); ++i) {
+      vtkXMLDataElement* a = e->GetNestedElement(i);
+      const std::string kind = a->GetName() ? a->GetName() : "";
+      if (kind == "DataArray" || kind == "Array") {
+        const char* type = a->GetAttribute("type");
+        if (type == nullptr || !numeric.count(type))
+          refuse(path, kind + " of type '" + (type ? type : "(none)") + "'; allowed Int8..UInt64, Float32, Float64");
+        const char* name = a->GetAttribute("Name");
+        if (name != nullptr && !names.insert(name).second)
+          refuse(path,
+                 "two arrays named '" + std::string(name) + "' in one " + (e->GetName() ? e->GetName() : "element"));
+      }
+      todo.push_back(a);
+    }
+  }
+}
+
+}  // namespace
+
+StructureFrameFile nearest_structure_frame(const std::string& run_dir, double time) {
+  const std::string pvd = (fs::path(run_dir) / "structure.pvd").string();
+  if (!std::isfinite(time)) throw core::InputError("option '--time' = " + num(time) + ": a finite time [s]");
+  std::ifstream in(pvd);
+  if (!in) refuse(pvd, "cannot read the file (a run writes it with its first structure frame)");
+  const std::regex entry("<DataSet\\b[^>]*\\btimestep=\"([^\"]*)\"[^>]*\\bfile=\"([^\"]*)\"");
+  StructureFrameFile best;
+  bool found = false;
+  std::string line;
+  for (long number = 1; std::getline(in, line); ++number) {
+    std::smatch m;
+    if (!std::regex_search(line, m, entry)) continue;
+    double t = 0;
+    if (!parse_finite(m[1], t))
+      refuse(pvd, "line " + std::to_string(number) + ": timestep \"" + std::string(m[1]) + "\" is not a finite number");
+    const std::string file = m[2];
+    if (file.empty() || file == "." || file == ".." || fs::path(file).filename().string() != file)
+      refuse(pvd, "line " + std::to_string(number) + ": file \"" + file + "\" is not a file name in the run folder");
+    if (!found || std::abs(t - time) < std::abs(best.time - time)) best = {t, (fs::path(run_dir) / file).string()};
+    found = true;
+  }
+  if (!found) refuse(pvd, "lists no structure frame");
+  return best;
+}
+
+const std::vector<std::string>& wall_view_fields() {
+  static const std::vector<std::string> fields = {"lambda", "J", "fiber_stretch"};
+  return fields;
+}
+
+WallView read_wall_view(const std::string& path, const std::string& field) {
+  const auto& allowed = wall_view_fields();
+  if (std::find(allowed.begin(), allowed.end(), field) == allowed.end())
+    throw core::InputError("option '--field' = " + field + ": allowed lambda, J, fiber_stretch");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) refuse(path, "file does not exist or is not a regular file");
+  std::string content;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) refuse(path, "cannot read the file");
+    content = text.str();
+  }
+  {
+    vtkNew<vtkXMLDataParser> parser;
+    vtkNew<VtkErrorText> errors;
+    parser->AddObserver(vtkCommand::ErrorEvent, errors);
+    parser->AddObserver(vtkCommand::WarningEvent, errors);
+    std::istringstream stream(content);
+    parser->SetStream(&stream);
+    if (!parser->Parse() || parser->GetRootElement() == nullptr)
+      refuse(path, "not a valid VTK XML file" + (errors->text.empty() ? std::string() : " (" + errors->text + ")"));
+    check_frame_schema(parser->GetRootElement(), path);
+  }
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  vtkNew<VtkErrorText> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->AddObserver(vtkCommand::WarningEvent, errors);
+  reader->ReadFromInputStringOn();
+  reader->SetInputString(content);
+  reader->Update();
+  if (!errors->text.empty()) refuse(path, errors->text);
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (grid == nullptr || grid->GetPoints() == nullptr) refuse(path, "no points");
+  const vtkIdType n = grid->GetNumberOfPoints(), m = grid->GetNumberOfCells();
+  if (n < 1 || m < 1)
+    refuse(path, std::to_string(n) + " points and " + std::to_string(m) + " cells; both must be >= 1");
+
+  WallView view;
+  view.field = field;
+  vtkDataArray* tv = grid->GetFieldData() ? grid->GetFieldData()->GetArray("TimeValue") : nullptr;
+  if (tv == nullptr || tv->GetNumberOfTuples() != 1 || tv->GetNumberOfComponents() != 1)
+    refuse(path, "field data 'TimeValue' must hold one number (the frame's time)");
+  view.time = tv->GetComponent(0, 0);
+  if (!std::isfinite(view.time)) refuse(path, "field data 'TimeValue' = " + num(view.time) + ": a finite time [s]");
+
+  view.points.resize(n, 3);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    grid->GetPoint(i, p);
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(p[k]))
+        refuse(path, "point " + std::to_string(i) + " has a non-finite coordinate " + num(p[k]));
+      view.points(i, k) = p[k];
+    }
+  }
+  geom::Tets tets(m, 4);
+  for (vtkIdType e = 0; e < m; ++e) {
+    vtkIdType npts = 0;
+    const vtkIdType* ids = nullptr;
+    if (grid->GetCellType(e) != VTK_TETRA)
+      refuse(path, "cell " + std::to_string(e) + " has VTK type " + std::to_string(grid->GetCellType(e)) +
+                       "; only tetrahedra (10) are allowed");
+    grid->GetCellPoints(e, npts, ids);
+    if (npts != 4) refuse(path, "cell " + std::to_string(e) + " has " + std::to_string(npts) + " points; a tet has 4");
+    for (int k = 0; k < 4; ++k) {
+      if (ids[k] < 0 || ids[k] >= n)
+        refuse(path, "cell " + std::to_string(e) + " has point id " + std::to_string(ids[k]) + ", allowed 0.." +
+                         std::to_string(n - 1));
+      tets(e, k) = int(ids[k]);
+    }
+  }
+  vtkDataArray* values = grid->GetCellData()->GetArray(field.c_str());
+  if (values == nullptr) refuse(path, "no cell array '" + field + "'");
+  if (values->GetNumberOfComponents() != 1 || values->GetNumberOfTuples() != m)
+    refuse(path, "cell array '" + field + "' has " + std::to_string(values->GetNumberOfTuples()) + " x " +
+                     std::to_string(values->GetNumberOfComponents()) + " values; allowed " + std::to_string(m) +
+                     " x 1 (one per cell)");
+  for (vtkIdType e = 0; e < m; ++e)
+    if (!std::isfinite(values->GetComponent(e, 0)))
+      refuse(path, "cell array '" + field + "' [" + std::to_string(e) + "] = " + num(values->GetComponent(e, 0)) +
+                       ": a finite number");
+  try {
+    view.faces = boundary_faces(view.points, tets);
+  } catch (const std::runtime_error& e) {
+    refuse(path, e.what());
+  }
+  view.value.resize(Eigen::Index(view.faces.size()));
+  for (std::size_t f = 0; f < view.faces.size(); ++f)
+    view.value(Eigen::Index(f)) = values->GetComponent(view.faces[f].tet, 0);
+  return view;
+}
+
+void write_wall_view_dat(const std::string& path, const WallView& view, const std::string& source) {
+  core::write_atomically(path, [&](std::ostream& out) {
+    out << "# gisim wall-view: the boundary triangles of " << source << "\n# time_s " << num(view.time) << "\n# field "
+        << view.field << "\n# triangles " << view.faces.size() << "\n# x_m y_m z_m " << view.field
+        << " (a triangle a b c as the 2 x 2 pm3d patch a b / c c)\n";
+    char line[128];
+    for (std::size_t f = 0; f < view.faces.size(); ++f) {
+      const std::array<int, 3>& n = view.faces[f].nodes;
+      for (int node : {n[0], n[1], -1, n[2], n[2]}) {
+        if (node < 0) {
+          out << '\n';
+          continue;
+        }
+        std::snprintf(line, sizeof line, "%.10g %.10g %.10g %.10g\n", view.points(node, 0), view.points(node, 1),
+                      view.points(node, 2), view.value(Eigen::Index(f)));
+        out << line;
+      }
+      out << "\n\n";
+    }
+  });
+}
+
+}  // namespace gisim::solver
