@@ -53,14 +53,38 @@ $(PERI_SIM)/run_summary.json: $(PERI_DIR)/case.json
 $(PERI_DIR)/summary.md: $(PERI_SIM)/run_summary.json
 	$(BIN)/gisim report $(PERI_SIM) --activation $(DATA)/activation_table2.json --out $(PERI_DIR)
 
+# The time series, the six Figure 7 stages (mid-plane) and the wall coloured by lambda at
+# three times (3D); each PNG's name is printed. gisim is order-only, as for the case.
 $(PERI_PICTURES)/stage_1_pylorus_closed.png: $(PERI_SIM)/run_summary.json $(REPO)/pipelines/peristalsis_frames.sh \
-                                             $(REPO)/pipelines/peristalsis_frame.gp $(REPO)/pipelines/peristalsis_plots.gp
+                                             $(REPO)/pipelines/peristalsis_frame.gp $(REPO)/pipelines/peristalsis_plots.gp \
+                                             $(REPO)/pipelines/peristalsis_wall.sh $(REPO)/pipelines/peristalsis_wall.gp \
+                                             | $(BIN)/gisim
 	mkdir -p $(PERI_PICTURES)
 	gnuplot -e "dir='$(PERI_SIM)'; out='$(PERI_PICTURES)/peristalsis'" $(REPO)/pipelines/peristalsis_plots.gp
+	@for p in volume sections jet; do echo "$(PERI_PICTURES)/peristalsis_$$p.png"; done
 	sh $(REPO)/pipelines/peristalsis_frames.sh $(PERI_SIM) $(PERI_PICTURES)
+	sh $(REPO)/pipelines/peristalsis_wall.sh $(BIN)/gisim $(PERI_SIM) $(PERI_PICTURES) 1.5 2.25 3.0
 
 .PHONY: peristalsis
 peristalsis: $(PERI_DIR)/summary.md $(PERI_PICTURES)/stage_1_pylorus_closed.png
 	@echo "peristalsis ($(PRESET)): open $(PERI_SIM)/run.pvd in ParaView; summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/"
 
 PIPELINE_TARGETS += peristalsis
+
+# The activation schedule in both readings of the paper's Gaussian law (Table 2), lambda(t) per
+# plane sampled by `gisim schedule` (the solver's own law): make -C pipelines activation-plot
+ACTIVATION_OUT := $(RESULTS)/activation
+$(ACTIVATION_OUT)/lambda_window_vs_literal.png: $(DATA)/activation_table2.json $(DATA)/activation_table2_literal.json \
+                                                $(REPO)/pipelines/activation_plot.gp $(BIN)/gisim
+	mkdir -p $(ACTIVATION_OUT)
+	$(BIN)/gisim schedule $(DATA)/activation_table2.json --from 0 --to 4 --step 0.005 > $(ACTIVATION_OUT)/lambda_window.csv.tmp
+	mv $(ACTIVATION_OUT)/lambda_window.csv.tmp $(ACTIVATION_OUT)/lambda_window.csv
+	$(BIN)/gisim schedule $(DATA)/activation_table2_literal.json --from 0 --to 4 --step 0.005 > $(ACTIVATION_OUT)/lambda_literal.csv.tmp
+	mv $(ACTIVATION_OUT)/lambda_literal.csv.tmp $(ACTIVATION_OUT)/lambda_literal.csv
+	gnuplot -e "window='$(ACTIVATION_OUT)/lambda_window.csv'; literal='$(ACTIVATION_OUT)/lambda_literal.csv'; png='$@.tmp'" \
+	  $(REPO)/pipelines/activation_plot.gp
+	mv $@.tmp $@
+	@echo "$@"
+
+.PHONY: activation-plot
+activation-plot: $(ACTIVATION_OUT)/lambda_window_vs_literal.png

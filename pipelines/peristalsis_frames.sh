@@ -20,13 +20,15 @@ fi
 gp=$(cd "$(dirname "$0")" && pwd)/peristalsis_frame.gp
 mkdir -p "$out"
 
-# Figure 7's stages: k|t [s]|file name|caption.
+# Figure 7's stages: k|t [s]|file name|caption. The times follow the window reading of Table 2
+# (data/activation_table2.json): each plane's contraction peaks at the middle of its window,
+# t_avg = (t_a + t_b) / 2 = 0.25 (p + 1) s for plane p; the pylorus (plane 12) is closed from 1 s.
 stages='1|1.0|pylorus_closed|Pylorus closed
-2|1.25|body_begins|Contraction begins in the body
-3|1.75|continues|Contraction continues
-4|2.25|midsection|Contraction at the mid-section
-5|3.0|near_pylorus|Contraction near the pylorus
-6|3.5|ended|Contraction ended'
+2|1.5|body_begins|Contraction begins in the body (plane 5 at its peak)
+3|2.0|continues|Contraction continues (plane 7)
+4|2.4|midsection|Contraction at the mid-section (planes 8-9)
+5|3.0|near_pylorus|Contraction near the pylorus (plane 11)
+6|3.75|ended|Contraction ended'
 
 # One line per stage kept: k, name, caption, t of the nearest frame, its file (tab-separated).
 picks=$(printf '%s\n' "$stages" | awk -F'|' -v list="$list" -v run="$run" '
