@@ -14,13 +14,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -128,21 +128,46 @@ void check_frame_schema(vtkXMLDataElement* root, const std::string& path) {
 StructureFrameFile nearest_structure_frame(const std::string& run_dir, double time) {
   const std::string pvd = (fs::path(run_dir) / "structure.pvd").string();
   if (!std::isfinite(time)) throw core::InputError("option '--time' = " + num(time) + ": a finite time [s]");
-  std::ifstream in(pvd);
-  if (!in) refuse(pvd, "cannot read the file (a run writes it with its first structure frame)");
-  const std::regex entry("<DataSet\\b[^>]*\\btimestep=\"([^\"]*)\"[^>]*\\bfile=\"([^\"]*)\"");
+  std::error_code ec;
+  if (!fs::is_regular_file(pvd, ec))
+    refuse(pvd, "cannot read the file (a run writes it with its first structure frame)");
+  std::string text;
+  {
+    std::ifstream in(pvd, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (!in) refuse(pvd, "cannot read the file");
+    text = s.str();
+  }
+  // By hand, not with std::regex: libstdc++'s matcher recurses per character and overflows
+  // the stack on a long line.
+  auto attribute = [&](const std::string& tag, const std::string& name, std::string& value) {
+    for (std::size_t at = tag.find(name + "=\""); at != std::string::npos; at = tag.find(name + "=\"", at + 1)) {
+      if (at == 0 || !std::isspace(static_cast<unsigned char>(tag[at - 1]))) continue;
+      const std::size_t begin = at + name.size() + 2, close = tag.find('"', begin);
+      if (close == std::string::npos) return false;
+      value = tag.substr(begin, close - begin);
+      return true;
+    }
+    return false;
+  };
   StructureFrameFile best;
   bool found = false;
-  std::string line;
-  for (long number = 1; std::getline(in, line); ++number) {
-    std::smatch m;
-    if (!std::regex_search(line, m, entry)) continue;
+  long line = 1;
+  std::size_t counted = 0;
+  for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
+    line += std::count(text.begin() + long(counted), text.begin() + long(at), '\n');
+    counted = at;
+    const std::string where = "line " + std::to_string(line);
+    const std::size_t close = text.find('>', at);
+    const std::string tag = text.substr(at, close == std::string::npos ? std::string::npos : close - at);
+    std::string time_text, file;
+    if (!attribute(tag, "timestep", time_text) || !attribute(tag, "file", file))
+      refuse(pvd, where + ": a DataSet needs timestep=\"...\" and file=\"...\"");
     double t = 0;
-    if (!parse_finite(m[1], t))
-      refuse(pvd, "line " + std::to_string(number) + ": timestep \"" + std::string(m[1]) + "\" is not a finite number");
-    const std::string file = m[2];
+    if (!parse_finite(time_text, t)) refuse(pvd, where + ": timestep \"" + time_text + "\" is not a finite number");
     if (file.empty() || file == "." || file == ".." || fs::path(file).filename().string() != file)
-      refuse(pvd, "line " + std::to_string(number) + ": file \"" + file + "\" is not a file name in the run folder");
+      refuse(pvd, where + ": file \"" + file + "\" is not a file name in the run folder");
     if (!found || std::abs(t - time) < std::abs(best.time - time)) best = {t, (fs::path(run_dir) / file).string()};
     found = true;
   }

@@ -216,12 +216,21 @@ TEST(WallView, NearestFrameOfThePvd) {
   EXPECT_EQ(nearest_structure_frame(run, 9).path, (d.dir / "structure_000534.vtu").string());
   EXPECT_EQ(nearest_structure_frame(run, -1).time, 0.0);
   const std::string pvd = (d.dir / "structure.pvd").string();
+  // Entries on one line count too.
+  write_pvd("<DataSet timestep=\"1\" file=\"a.vtu\"/><DataSet timestep=\"2\" file=\"b.vtu\"/>\n");
+  EXPECT_EQ(nearest_structure_frame(run, 1.9).path, (d.dir / "b.vtu").string());
   write_pvd("    <DataSet timestep=\"nan\" part=\"0\" file=\"a.vtu\"/>\n");
   EXPECT_EQ(input_error([&] { nearest_structure_frame(run, 0); }),
             pvd + ": line 4: timestep \"nan\" is not a finite number");
   write_pvd("    <DataSet timestep=\"1\" part=\"0\" file=\"../../etc/a.vtu\"/>\n");
   EXPECT_EQ(input_error([&] { nearest_structure_frame(run, 0); }),
             pvd + ": line 4: file \"../../etc/a.vtu\" is not a file name in the run folder");
+  write_pvd("    <DataSet part=\"0\" file=\"a.vtu\"/>\n");
+  EXPECT_EQ(input_error([&] { nearest_structure_frame(run, 0); }),
+            pvd + ": line 4: a DataSet needs timestep=\"...\" and file=\"...\"");
+  // A megabyte-long line is parsed, not a stack overflow.
+  write_pvd("<DataSet timestep=\"0.5\" comment=\"" + std::string(1 << 20, 'x') + "\" file=\"c.vtu\"/>\n");
+  EXPECT_EQ(nearest_structure_frame(run, 0).path, (d.dir / "c.vtu").string());
   write_pvd("");
   EXPECT_EQ(input_error([&] { nearest_structure_frame(run, 0); }), pvd + ": lists no structure frame");
 }
