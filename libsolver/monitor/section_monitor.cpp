@@ -1,7 +1,5 @@
 #include "libsolver/monitor/section_monitor.hpp"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,34 +24,30 @@ SectionMonitor::SectionMonitor(std::vector<geom::SectionPlane> planes, std::vect
 
 void SectionMonitor::cut(const geom::Points3& x, const geom::SectionPlane& pl) {
   segments_.clear();
+  // Crossing point on edge (i, j), from its lower node id so that both triangles sharing the
+  // edge get the same bits.
+  auto crossing = [&](int i, int j) -> Eigen::Vector3d {
+    if (i > j) std::swap(i, j);
+    const Eigen::Vector3d a = x.row(i).transpose(), b = x.row(j).transpose();
+    const double da = (a - pl.origin).dot(pl.normal), db = (b - pl.origin).dot(pl.normal);
+    return a + da / (da - db) * (b - a) - pl.origin;
+  };
   for (const auto& t : wall_) {
-    std::array<Eigen::Vector3d, 3> v;
-    std::array<double, 3> d;
-    for (std::size_t k = 0; k < 3; ++k) {
-      v[k] = x.row(t[k]).transpose();
-      d[k] = (v[k] - pl.origin).dot(pl.normal);
-    }
-    // Same crossing rule as geom::triangle_plane_cut (a vertex on the plane is on the positive
-    // side), and the sign of d is a property of the node, so the two triangles on either side
-    // of a crossed edge both report that edge.
-    std::array<Eigen::Vector3d, 2> hit;
-    std::array<std::uint64_t, 2> key{};
-    int found = 0;
-    for (std::size_t k = 0; k < 3 && found < 2; ++k) {
-      const std::size_t j = (k + 1) % 3;
-      if ((d[k] < 0) == (d[j] < 0)) continue;
-      hit[std::size_t(found)] = v[k] + d[k] / (d[k] - d[j]) * (v[j] - v[k]);
-      key[std::size_t(found++)] = edge_key(t[k], t[j]);
-    }
-    if (found != 2) continue;
-    const Eigen::Vector3d wall_normal = (v[1] - v[0]).cross(v[2] - v[0]);
-    if ((hit[1] - hit[0]).dot(pl.normal.cross(wall_normal)) < 0) {
-      std::swap(hit[0], hit[1]);
-      std::swap(key[0], key[1]);
-    }
-    const Eigen::Vector3d a = hit[0] - pl.origin, b = hit[1] - pl.origin;
-    segments_.push_back(
-        {a.dot(pl.major_axis), a.dot(pl.minor_axis), b.dot(pl.major_axis), b.dot(pl.minor_axis), key[0], key[1]});
+    // A node's side is a property of the node (on the plane counts as positive, as in
+    // geom::triangle_plane_cut), so the triangles either side of a crossed edge both report it.
+    std::array<bool, 3> below;
+    for (std::size_t k = 0; k < 3; ++k) below[k] = (x.row(t[k]).transpose() - pl.origin).dot(pl.normal) < 0;
+    if (below[0] == below[1] && below[1] == below[2]) continue;
+    const std::size_t k = below[0] == below[1] ? 2 : (below[0] == below[2] ? 1 : 0);  // the lone node
+    const int lone = t[k], prev = t[(k + 2) % 3], next = t[(k + 1) % 3];
+    // Direction along normal x wall normal (right-hand normal of the consistently oriented
+    // wall), so every lumen loop runs the same way round; decided from the winding rather than
+    // from the cut's geometry, which is degenerate where a node lies on the plane.
+    std::array<int, 2> from{lone, next}, to{prev, lone};
+    if (below[k]) std::swap(from, to);
+    const Eigen::Vector3d a = crossing(from[0], from[1]), b = crossing(to[0], to[1]);
+    segments_.push_back({a.dot(pl.major_axis), a.dot(pl.minor_axis), b.dot(pl.major_axis), b.dot(pl.minor_axis),
+                         edge_key(from[0], from[1]), edge_key(to[0], to[1])});
   }
 }
 
