@@ -255,8 +255,8 @@ ReportSetup report_setup(const Case& c) {
 }
 
 std::vector<Verdict> PeristalsisReport::verdicts() const {
-  return {travel.verdict,  jet.verdict,  flux.verdict,   pylorus.verdict,
-          outflow.verdict, wall.verdict, energy.verdict, physical.verdict};
+  return {travel.verdict,  jet.verdict,  ring_flux.verdict, flux.verdict,    pylorus.verdict,
+          outflow.verdict, wall.verdict, energy.verdict,    physical.verdict};
 }
 
 Verdict PeristalsisReport::overall() const {
@@ -285,8 +285,10 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
                                                      &run.J_deviation_p50,
                                                      &run.J_deviation_p99,
                                                      &run.inverted_elements};
-  for (const auto& s : run.sections)
+  for (const auto& s : run.sections) {
     for (const auto* c : {&s.area_m2, &s.axial_mean_m_s, &s.axial_min_m_s, &s.axial_max_m_s}) columns.push_back(c);
+    if (!s.distal_volume_m3.empty()) columns.push_back(&s.distal_volume_m3);
+  }
   if (n == 0) throw std::invalid_argument("peristalsis report: the run has no rows");
   for (const auto* c : columns)
     if (c->size() != n) throw std::invalid_argument("peristalsis report: columns of different lengths");
@@ -327,7 +329,44 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
   travel(run, setup, tol, wave, relative, rep.travel);
   jet(run, tol, wave, wave_sections, relative, rep.jet);
 
-  // 4. The pylorus: its band over the hold, and whether the grid resolves it at all.
+  // 3. The flux through each wave plane fills or empties the cavity beyond it.
+  RingFluxObservation& rf = rep.ring_flux;
+  rf.tolerance = tol.ring_flux_balance;
+  for (const auto* s : wave_sections) {
+    if (s->distal_volume_m3.empty()) continue;
+    DistalBalance b;
+    b.plane = s->plane;
+    std::vector<double> net(n);
+    for (std::size_t r = 0; r < n; ++r) net[r] = s->axial_mean_m_s[r] * s->area_m2[r] - run.outflow_rate_m3_s[r];
+    const std::vector<double> filled = cumulative(t, net);
+    for (std::size_t r = 0; r < n; ++r) {
+      const double dv = s->distal_volume_m3[r] - s->distal_volume_m3[0], e = std::abs(dv - filled[r]);
+      b.swing_m3 = std::max(b.swing_m3, std::abs(dv));
+      if (e > b.max_error_m3) {
+        b.max_error_m3 = e;
+        b.max_error_time_s = t[r];
+      }
+    }
+    b.error_relative = b.swing_m3 > 0 ? b.max_error_m3 / b.swing_m3 : (b.max_error_m3 > 0 ? kInf : 0);
+    if (rf.planes.empty() || b.error_relative > rf.max_error_relative) {
+      rf.max_error_relative = b.error_relative;
+      rf.worst_plane = b.plane;
+    }
+    rf.planes.push_back(b);
+  }
+  if (rf.planes.empty()) {
+    rf.verdict = Verdict::NotJudged;
+    rf.reason = "sections.csv has no distal_volume_<i>_m3 columns for the wave's planes (a run before they existed)";
+  } else {
+    const bool ok = rf.max_error_relative <= tol.ring_flux_balance;
+    rf.verdict = ok ? Verdict::Pass : Verdict::Fail;
+    rf.reason = "max over " + std::to_string(rf.planes.size()) +
+                " wave planes and time of |dV_beyond - int (Q_plane - Q_out) dt| / its swing " +
+                fmt(100 * rf.max_error_relative, "%.0f") + "% at plane " + std::to_string(rf.worst_plane) + " (" +
+                (ok ? "<= " : "> ") + fmt(100 * tol.ring_flux_balance, "%.0f") + "%)";
+  }
+
+  // 5. The pylorus: its band over the hold, and whether the grid resolves it at all.
   PylorusObservation& py = rep.pylorus;
   const SectionSeries* py_section = hold ? find_section(run, hold->plane) : nullptr;
   py.tolerance = tol.pylorus_closure;
@@ -381,7 +420,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     py.reason = why.str();
   }
 
-  // 3. Flux balances over the hold.
+  // 4. Flux balances over the hold.
   FluxObservation& fx = rep.flux;
   fx.t_start_s = py.hold_start_s;
   fx.t_end_s = py.hold_end_s;
@@ -433,7 +472,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     fx.reason = why.str();
   }
 
-  // 5. Outflow and the cavity's volume balance, at every time.
+  // 6. Outflow and the cavity's volume balance, at every time.
   OutflowObservation& out = rep.outflow;
   out.tolerance = tol.volume_balance;
   out.initial_volume_m3 = run.cavity_volume_m3.front();
@@ -471,7 +510,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     out.reason = why.str();
   }
 
-  // 6. The wall stays nearly incompressible.
+  // 7. The wall stays nearly incompressible.
   WallObservation& wall = rep.wall;
   wall.tolerance = tol.J_deviation_p99;
   wall.min_det_F = kInf;
@@ -496,7 +535,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
                   fmt(tol.J_deviation_p99) + "); min det F " + fmt(wall.min_det_F);
   }
 
-  // 7. Energy budget.
+  // 8. Energy budget.
   EnergyObservation& en = rep.energy;
   en.tolerance = tol.energy_residual;
   const std::vector<double> w_act = cumulative(t, run.activation_power_W);
@@ -536,7 +575,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     en.reason = why.str();
   }
 
-  // 8. Nothing unphysical.
+  // 9. Nothing unphysical.
   PhysicalObservation& ph = rep.physical;
   ph.all_finite = true;
   for (const auto* c : columns)

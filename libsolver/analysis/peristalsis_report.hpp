@@ -5,14 +5,16 @@
 //                moves along the centerline at the schedule's speed;
 //   2. jet:      during the wave the mean flow at the contracting ring is retrograde most of
 //                the time;
-//   3. flux:     over the pylorus hold the flux through the pyloric section is what leaves
+//   3. ring flux: the flux through each wave plane fills or empties the cavity beyond it,
+//                dV_i/dt = Q_i - Q_out, at every time;
+//   4. pyloric flux: over the pylorus hold the flux through the pyloric section is what leaves
 //                through the open duodenal end (a list of flux balances, so more can be added);
-//   4. pylorus:  the held pylorus closes as far as the wall's static equilibrium says;
-//   5. outflow:  some volume leaves, and the cavity loses what leaves, at every time;
-//   6. wall:     the nearly incompressible wall keeps |det F - 1| small;
-//   7. energy:   kinetic + elastic energy change = activation work - viscous dissipation, up to
+//   5. pylorus:  the held pylorus closes as far as the wall's static equilibrium says;
+//   6. outflow:  some volume leaves, and the cavity loses what leaves, at every time;
+//   7. wall:     the nearly incompressible wall keeps |det F - 1| small;
+//   8. energy:   kinetic + elastic energy change = activation work - viscous dissipation, up to
 //                the scheme's numerical dissipation;
-//   8. nothing unphysical: finite values, no inverted element.
+//   9. nothing unphysical: finite values, no inverted element.
 // Every observation ends PASS, FAIL or NOT JUDGED with its reason (NOT JUDGED where the grid
 // cannot resolve what is measured, or a reference is missing; never a silent pass).
 // Steps: load_run_case + report_setup (what the run's case.resolved.json says: schedule,
@@ -91,6 +93,12 @@ struct ReportTolerances {
   // with a net retrograde volume through the ring (a second condition, so that a sign that
   // flips at random cannot pass), is the jet; a wall pumping forward or not moving has ~0.
   double retrograde_time_fraction = 0.5;
+  // Largest max_t |V_i(t) - V_i(0) - int_0^t (Q_i - Q_out) dt| / max_t |V_i(t) - V_i(0)| over the
+  // wave's planes, V_i the cavity volume beyond plane i [-]. The identity is exact for a wall
+  // that moves with the fluid; what breaks it is the section flux's quadrature on the grid
+  // and fluid slipping through the immersed wall. The smoke run (h = 7 mm) measures 0.02 - 0.07
+  // at most planes, 0.15 at plane 10; a reversed or missing section flux gives 1 - 2.
+  double ring_flux_balance = 0.25;
   // Time after the pylorus reaches its hold (t_hold) before "the hold" starts [s]: the hold's
   // C^1 ramp is 1 s long, so the wall follows it closely; at the smoke grid the pyloric area
   // changes by < 0.2% between t_hold and t_hold + 0.25 s.
@@ -206,6 +214,24 @@ struct FluxObservation {
   std::string reason;
 };
 
+/// dV_i/dt = Q_i - Q_out for one plane, checked at every time.
+struct DistalBalance {
+  int plane = 0;
+  double max_error_m3 = 0;  ///< max_t |V_i(t) - V_i(0) - int_0^t (Q_i - Q_out) dt| [m^3]
+  double max_error_time_s = 0;
+  double swing_m3 = 0;        ///< max_t |V_i(t) - V_i(0)| [m^3]
+  double error_relative = 0;  ///< max_error_m3 / swing_m3
+};
+
+struct RingFluxObservation {
+  std::vector<DistalBalance> planes;  ///< the wave's planes that have distal volumes
+  int worst_plane = 0;
+  double max_error_relative = 0;
+  double tolerance = 0;
+  Verdict verdict = Verdict::NotJudged;
+  std::string reason;
+};
+
 struct OutflowObservation {
   double initial_volume_m3 = 0, final_volume_m3 = 0, volume_change_m3 = 0;
   double outflow_m3 = 0;            ///< cumulative outflow of the last row [m^3]
@@ -268,6 +294,7 @@ struct PeristalsisReport {
   double h_m = 0;
   TravelObservation travel;
   JetObservation jet;
+  RingFluxObservation ring_flux;
   FluxObservation flux;
   PylorusObservation pylorus;
   OutflowObservation outflow;

@@ -164,6 +164,8 @@ PeristalsisRun read_peristalsis_run(const std::string& dir) {
     s.axial_mean_m_s = sec.column(columns::section_axial_mean(plane), n);
     s.axial_min_m_s = sec.column(columns::section_axial_min(plane), n);
     s.axial_max_m_s = sec.column(columns::section_axial_max(plane), n);
+    if (sec.has(columns::section_distal_volume(plane)))
+      s.distal_volume_m3 = sec.column(columns::section_distal_volume(plane), n);
     run.sections.push_back(std::move(s));
   }
   const fs::path summary = fs::path(dir) / "run_summary.json";

@@ -10,11 +10,12 @@ namespace gisim::solver {
 
 /// One section plane's columns of sections.csv, one entry per row.
 struct SectionSeries {
-  int plane = 0;                       ///< plane index 1..14
-  std::vector<double> area_m2;         ///< lumen cross-section area [m^2]
-  std::vector<double> axial_mean_m_s;  ///< mean velocity along the fundus->pylorus normal [m/s]
-  std::vector<double> axial_min_m_s;   ///< smallest (most retrograde) axial velocity [m/s]
-  std::vector<double> axial_max_m_s;   ///< largest axial velocity [m/s]
+  int plane = 0;                         ///< plane index 1..14
+  std::vector<double> area_m2;           ///< lumen cross-section area [m^2]
+  std::vector<double> axial_mean_m_s;    ///< mean velocity along the fundus->pylorus normal [m/s]
+  std::vector<double> axial_min_m_s;     ///< smallest (most retrograde) axial velocity [m/s]
+  std::vector<double> axial_max_m_s;     ///< largest axial velocity [m/s]
+  std::vector<double> distal_volume_m3;  ///< cavity volume beyond the plane [m^3]; empty in older runs
 };
 
 /// run_summary.json, written by the solver when a run ends.
@@ -53,8 +54,8 @@ struct PeristalsisRun {
 /// Outputs:
 ///   returns the columns above, read by header name (other columns are ignored); the section
 ///   planes are the i of the area_<i>_m2 headers, each of which needs its axial_mean_<i>_m_s,
-///   axial_min_<i>_m_s and axial_max_<i>_m_s. When one file has more rows than the other (a
-///   running solver appends to both in turn) only the rows both have are kept.
+///   axial_min_<i>_m_s and axial_max_<i>_m_s (distal_volume_<i>_m3 is read when present). When one file has more rows
+///   than the other (a running solver appends to both in turn) only the rows both have are kept.
 /// Throws std::runtime_error, one line naming the file, on a missing file or column, a row
 ///   with the wrong number of fields, a non-numeric or non-finite value (with its line, column
 ///   and text), sections.csv and diagnostics.csv disagreeing on a row's step, or a

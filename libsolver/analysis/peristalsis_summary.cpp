@@ -40,17 +40,19 @@ struct Entry {
 };
 
 std::vector<Entry> entries(const PeristalsisReport& rep) {
-  return {
-      {"contraction_travels", "The contraction travels with the schedule", rep.travel.verdict, &rep.travel.reason},
-      {"retrograde_jet", "A retrograde jet at the ring during the wave", rep.jet.verdict, &rep.jet.reason},
-      {"flux_balance", "Flux through the pyloric section = outflow over the hold", rep.flux.verdict, &rep.flux.reason},
-      {"pylorus_closure", "The held pylorus closes as far as the static wall", rep.pylorus.verdict,
-       &rep.pylorus.reason},
-      {"outflow_volume_balance", "Some volume leaves, and the cavity loses what leaves", rep.outflow.verdict,
-       &rep.outflow.reason},
-      {"wall_det_F", "The wall stays nearly incompressible", rep.wall.verdict, &rep.wall.reason},
-      {"energy_budget", "The energy budget closes", rep.energy.verdict, &rep.energy.reason},
-      {"nothing_unphysical", "Nothing unphysical", rep.physical.verdict, &rep.physical.reason}};
+  return {{"contraction_travels", "The contraction travels with the schedule", rep.travel.verdict, &rep.travel.reason},
+          {"retrograde_jet", "A retrograde jet at the ring during the wave", rep.jet.verdict, &rep.jet.reason},
+          {"ring_flux_balance", "The flux through each wave plane fills the cavity beyond it", rep.ring_flux.verdict,
+           &rep.ring_flux.reason},
+          {"pyloric_flux_balance", "Flux through the pyloric section = outflow over the hold", rep.flux.verdict,
+           &rep.flux.reason},
+          {"pylorus_closure", "The held pylorus closes as far as the static wall", rep.pylorus.verdict,
+           &rep.pylorus.reason},
+          {"outflow_volume_balance", "Some volume leaves, and the cavity loses what leaves", rep.outflow.verdict,
+           &rep.outflow.reason},
+          {"wall_det_F", "The wall stays nearly incompressible", rep.wall.verdict, &rep.wall.reason},
+          {"energy_budget", "The energy budget closes", rep.energy.verdict, &rep.energy.reason},
+          {"nothing_unphysical", "Nothing unphysical", rep.physical.verdict, &rep.physical.reason}};
 }
 
 nlohmann::json summary_json(const PeristalsisReport& rep) {
@@ -115,6 +117,18 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
   }
   json flux = verdict_json(fx.verdict, fx.reason);
   flux.update({{"t_start_s", fx.t_start_s}, {"t_end_s", fx.t_end_s}, {"balances", balances}});
+  json distal = json::array();
+  for (const auto& b : rep.ring_flux.planes)
+    distal.push_back({{"plane", b.plane},
+                      {"max_error_m3", jnum(b.max_error_m3)},
+                      {"max_error_time_s", b.max_error_time_s},
+                      {"swing_m3", jnum(b.swing_m3)},
+                      {"error_relative", jnum(b.error_relative)}});
+  json ring_flux = verdict_json(rep.ring_flux.verdict, rep.ring_flux.reason);
+  ring_flux.update({{"worst_plane", rep.ring_flux.worst_plane},
+                    {"max_error_relative", jnum(rep.ring_flux.max_error_relative)},
+                    {"tolerance", rep.ring_flux.tolerance},
+                    {"planes", distal}});
   json pylorus = verdict_json(py.verdict, py.reason);
   pylorus.update({{"plane", py.plane},
                   {"hold_start_s", py.hold_start_s},
@@ -215,7 +229,8 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
           {"not_judged", not_judged},
           {"contraction_travels", travel},
           {"retrograde_jet", jet_j},
-          {"flux_balance", flux},
+          {"ring_flux_balance", ring_flux},
+          {"pyloric_flux_balance", flux},
           {"pylorus_closure", pylorus},
           {"outflow_volume_balance", outflow},
           {"wall_det_F", wall_j},
@@ -283,8 +298,19 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "| peak of -axial_min over Gaussian planes [cm/s] | " << num(100 * jet.peak_retrograde_min_speed_m_s) << " | "
      << num(jet.peak_retrograde_min_time_s) << " | " << jet.peak_retrograde_min_plane << " |\n";
 
+  const auto& rf = rep.ring_flux;
+  md << "\n## 3. Ring flux: " << bold(rf.verdict) << "\n\n"
+     << "V_i = cavity volume beyond plane i (toward the pylorus), Q_i = axial_mean * area through it, Q_out the "
+        "outflow rate: V_i(t) - V_i(0) = int_0^t (Q_i - Q_out) dt. Pass: the largest error over time, relative to "
+        "the largest change of V_i, <= "
+     << num(100 * rf.tolerance, "%.0f") << "% at every wave plane.\n\n"
+     << "| plane | max error [m^3] | at t [s] | max abs(V_i - V_i(0)) [m^3] | relative |\n|---|---|---|---|---|\n";
+  for (const auto& b : rf.planes)
+    md << "| " << b.plane << " | " << num(b.max_error_m3) << " | " << num(b.max_error_time_s) << " | "
+       << num(b.swing_m3) << " | " << num(b.error_relative) << " |\n";
+
   const auto& fx = rep.flux;
-  md << "\n## 3. Flux balances over the hold: " << bold(fx.verdict) << "\n\n"
+  md << "\n## 4. Pyloric flux over the hold: " << bold(fx.verdict) << "\n\n"
      << "Over the hold, t = " << num(fx.t_start_s) << " .. " << num(fx.t_end_s)
      << " s; Q = axial_mean * area through a section (m^3/s, positive toward the pylorus).\n\n"
      << "| balance | flux integral [m^3] | should equal [m^3] | rel. error | tolerance | verdict |\n"
@@ -295,7 +321,7 @@ std::string summary_markdown(const PeristalsisReport& rep) {
        << bold(b.verdict) << " |\n";
 
   const auto& py = rep.pylorus;
-  md << "\n## 4. The pylorus closure: " << bold(py.verdict) << "\n\n"
+  md << "\n## 5. The pylorus closure: " << bold(py.verdict) << "\n\n"
      << "Pass: the closure 1 - A/A0 of the pyloric section, averaged over the hold, within "
      << num(100 * py.tolerance, "%.0f") << "% of the closure of the wall's static equilibrium (no fluid).\n\n"
      << "| quantity | value |\n|---|---|\n"
@@ -312,7 +338,7 @@ std::string summary_markdown(const PeristalsisReport& rep) {
     md << "| static A/A0 | missing |\n";
 
   const auto& out = rep.outflow;
-  md << "\n## 5. Outflow and volume balance: " << bold(out.verdict) << "\n\n"
+  md << "\n## 6. Outflow and volume balance: " << bold(out.verdict) << "\n\n"
      << "Pass: outflow > 0 and max over time of abs(V(t) - V(0) + Q(t)) <= " << num(100 * out.tolerance)
      << "% of max Q (Q the cumulative outflow through the open end); not judged where the IB kernel is wider than "
         "the pylorus.\n\n"
@@ -327,7 +353,7 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "| at the end, abs(dV + Q) / max Q | " << num(out.end_balance_error_relative) << " |\n";
 
   const auto& wall = rep.wall;
-  md << "\n## 6. The wall's det F: " << bold(wall.verdict) << "\n\n"
+  md << "\n## 7. The wall's det F: " << bold(wall.verdict) << "\n\n"
      << "Percentiles over the elements of abs(det F - 1), their maxima over time. Pass: max P99 <= "
      << num(wall.tolerance) << ".\n\n"
      << "| quantity | value |\n|---|---|\n"
@@ -338,7 +364,7 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "| min det F | " << num(wall.min_det_F) << " at t = " << num(wall.min_det_F_time_s) << " s |\n";
 
   const auto& en = rep.energy;
-  md << "\n## 7. Energy budget: " << bold(en.verdict) << "\n\n"
+  md << "\n## 8. Energy budget: " << bold(en.verdict) << "\n\n"
      << "E = fluid kinetic (whole box, the wall included) + elastic energy; W_act = int activation power dt; D = "
         "-int viscous power dt; residual = E - E(0) - W_act + D (the scheme's numerical dissipation, <= 0). "
         "Pass: max abs(residual) <= "
@@ -355,7 +381,7 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "| max abs(residual) / max W_act | " << num(en.max_abs_residual_relative) << " |\n";
 
   const auto& ph = rep.physical;
-  md << "\n## 8. Nothing unphysical: " << bold(ph.verdict) << "\n\n"
+  md << "\n## 9. Nothing unphysical: " << bold(ph.verdict) << "\n\n"
      << "| quantity | value |\n|---|---|\n"
      << "| all values finite | " << (ph.all_finite ? "yes" : "no") << " |\n"
      << "| rows with inverted elements | " << ph.rows_with_inverted_elements << " (max "

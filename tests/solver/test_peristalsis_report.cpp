@@ -178,12 +178,16 @@ std::string write_run(const std::string& name, const Synthetic& s) {
   sec.precision(17);
   sec << "step,t_s";
   for (int p = 3; p <= 12; ++p)
-    for (const char* q : {"area_%d_m2", "axial_mean_%d_m_s", "axial_min_%d_m_s", "axial_max_%d_m_s"}) {
+    for (const char* q :
+         {"area_%d_m2", "axial_mean_%d_m_s", "axial_min_%d_m_s", "axial_max_%d_m_s", "distal_volume_%d_m3"}) {
       char buf[64];
       std::snprintf(buf, sizeof buf, q, p);
       sec << "," << buf;
     }
   sec << "\n";
+  // The cavity beyond plane p fills with the true flux through p less the outflow
+  // (dV/dt = Q_p - Q_out, the trapezoid rule on the rows, as the report integrates).
+  std::map<int, double> distal, last_net;
   for (int k = 0; k < s.section_rows; ++k) {
     const double t = row_time(k);
     sec << k << "," << t;
@@ -204,7 +208,11 @@ std::string write_run(const std::string& name, const Synthetic& s) {
         // at plane 10 in row 240 (t = 1.2 s), where the ring is elsewhere.
         min = mean - 0.01 - (p == 10 && k == 240 ? 0.2 : 0);
       }
-      sec << "," << area << "," << mean << "," << min << "," << mean + 0.01;
+      const double true_mean = p >= 4 && p <= 11 ? mean / s.jet_sign : mean;
+      const double net = true_mean * area - (s.leak ? 0 : kOutflowRate);
+      distal[p] = k == 0 ? 1e-4 * (13 - p) : distal[p] + 0.5 * kDt * (net + last_net[p]);
+      last_net[p] = net;
+      sec << "," << area << "," << mean << "," << min << "," << mean + 0.01 << "," << distal[p];
     }
     sec << "\n";
   }
@@ -250,6 +258,7 @@ TEST(PeristalsisReport, CorrectRunPassesEveryObservation) {
   for (const auto& [name, v, why] : std::vector<std::tuple<std::string, Verdict, std::string>>{
            {"travel", rep.travel.verdict, rep.travel.reason},
            {"jet", rep.jet.verdict, rep.jet.reason},
+           {"ring flux", rep.ring_flux.verdict, rep.ring_flux.reason},
            {"flux", rep.flux.verdict, rep.flux.reason},
            {"pylorus", rep.pylorus.verdict, rep.pylorus.reason},
            {"outflow", rep.outflow.verdict, rep.outflow.reason},
@@ -380,10 +389,43 @@ TEST(PeristalsisReport, RetrogradeJetAtTheRingDuringTheWave) {
 TEST(PeristalsisReport, JetInTheWrongDirectionFails) {
   Synthetic s;
   s.jet_sign = -1;  // axial_mean > 0 at the ring during the 1.5 .. 3.0 s part of the wave
-  const auto& jet = report_of("forward_jet", s).jet;
-  EXPECT_NEAR(jet.retrograde_time_fraction, 1 - (1.5 + kDt) / 2.25, 1e-9);
-  EXPECT_GT(jet.ring_volume_m3, 0);
-  EXPECT_EQ(jet.verdict, Verdict::Fail) << jet.reason;
+  const PeristalsisReport rep = report_of("forward_jet", s);
+  EXPECT_NEAR(rep.jet.retrograde_time_fraction, 1 - (1.5 + kDt) / 2.25, 1e-9);
+  EXPECT_GT(rep.jet.ring_volume_m3, 0);
+  EXPECT_EQ(rep.jet.verdict, Verdict::Fail) << rep.jet.reason;
+  // The cavity beyond each ring still fills as the true flux says: the reversed section flux
+  // contradicts it.
+  EXPECT_GT(rep.ring_flux.max_error_relative, 1);
+  EXPECT_EQ(rep.ring_flux.verdict, Verdict::Fail) << rep.ring_flux.reason;
+}
+
+TEST(PeristalsisReport, RingFluxFillsTheCavityBeyondEachPlane) {
+  const auto& rf = report_of("ring_flux", {}).ring_flux;
+  ASSERT_EQ(rf.planes.size(), 8u);  // the wave's planes 4..11
+  for (const auto& b : rf.planes) {
+    EXPECT_GT(b.swing_m3, 1e-7) << b.plane;
+    EXPECT_LT(b.error_relative, 1e-9) << b.plane;
+  }
+  EXPECT_EQ(rf.verdict, Verdict::Pass) << rf.reason;
+
+  // Fluid slipping through the wall: the cavity beyond plane 8 loses half its swing more
+  // than its flux says, linearly over the run.
+  PeristalsisRun run = read_peristalsis_run(write_run("slip", {}));
+  SectionSeries& p8 = run.sections.at(5);
+  ASSERT_EQ(p8.plane, 8);
+  double swing = 0;
+  for (double v : p8.distal_volume_m3) swing = std::max(swing, std::abs(v - p8.distal_volume_m3[0]));
+  for (std::size_t r = 0; r < run.t_s.size(); ++r) p8.distal_volume_m3[r] -= 0.5 * swing * run.t_s[r] / 4;
+  const auto& slip = compute_peristalsis_report(run, setup()).ring_flux;
+  EXPECT_EQ(slip.worst_plane, 8);
+  EXPECT_GT(slip.max_error_relative, 0.5 / 1.5);  // the drift also widens the swing
+  EXPECT_EQ(slip.verdict, Verdict::Fail) << slip.reason;
+
+  // A run from before the distal volumes were written: not judged.
+  for (auto& sec : run.sections) sec.distal_volume_m3.clear();
+  const auto& old = compute_peristalsis_report(run, setup()).ring_flux;
+  EXPECT_EQ(old.verdict, Verdict::NotJudged);
+  EXPECT_NE(old.reason.find("no distal_volume_<i>_m3 columns"), std::string::npos) << old.reason;
 }
 
 TEST(PeristalsisReport, PylorusFluxMatchesTheOutflowOverTheHold) {
@@ -633,7 +675,7 @@ TEST(PeristalsisReport, SummaryFilesSayWhatPassedAndWhy) {
   EXPECT_EQ(j.at("verdict").get<std::string>(), "FAIL");
   EXPECT_FALSE(j.at("pass").get<bool>());
   EXPECT_EQ(j.at("failed"), nlohmann::json::array({"wall_det_F"}));
-  EXPECT_EQ(j.at("not_judged"), nlohmann::json::array({"flux_balance", "outflow_volume_balance"}));
+  EXPECT_EQ(j.at("not_judged"), nlohmann::json::array({"pyloric_flux_balance", "outflow_volume_balance"}));
   EXPECT_EQ(j.at("contraction_travels").at("verdict").get<std::string>(), "PASS");
   EXPECT_EQ(j.at("contraction_travels").at("planes").size(), 8u);
   EXPECT_NEAR(j.at("contraction_travels").at("planes")[4].at("t_min_area_s").get<double>(), 2.30, 1e-9);
@@ -649,10 +691,10 @@ TEST(PeristalsisReport, SummaryFilesSayWhatPassedAndWhy) {
 
   std::ifstream md_in(fs::path(dir) / "summary.md");
   const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(md.find("**Overall: FAIL** - 5 passed, 1 failed, 2 not judged"), std::string::npos) << md;
+  EXPECT_NE(md.find("**Overall: FAIL** - 6 passed, 1 failed, 2 not judged"), std::string::npos) << md;
   EXPECT_NE(md.find("- **PASS** 1. The contraction travels with the schedule: 8 of 8 planes"), std::string::npos);
-  EXPECT_NE(md.find("- **FAIL** 6. The wall stays nearly incompressible: max over time of the P99"), std::string::npos);
-  EXPECT_NE(md.find("- **NOT JUDGED** 5. Some volume leaves, and the cavity loses what leaves:"), std::string::npos);
+  EXPECT_NE(md.find("- **FAIL** 7. The wall stays nearly incompressible: max over time of the P99"), std::string::npos);
+  EXPECT_NE(md.find("- **NOT JUDGED** 6. Some volume leaves, and the cavity loses what leaves:"), std::string::npos);
   EXPECT_NE(md.find("outflow unresolved (kernel 4h = 5.6 cm wider than the pylorus d = 5.29 cm): not judged"),
             std::string::npos);
   EXPECT_NE(md.find("ring speed 8 cm/s vs schedule 8 cm/s"), std::string::npos);

@@ -1,9 +1,9 @@
 // Example 1 end to end at the smoke preset (pipelines/peristalsis.mk, PRESET=smoke: 8 mm
 // mesh, h = 7 mm), on the run the peristalsis_smoke_run fixture made:
 //  - the summary.json that `gisim report` wrote: what this grid can judge passes (the wave
-//    travels at the schedule's speed, a retrograde jet, det F, the energy budget, nothing
-//    unphysical), and what it cannot is NOT JUDGED, not passed: the IB kernel (4h = 2.8 cm)
-//    is wider than the 1.6 cm pylorus, so the outflow and the pyloric flux are unresolved;
+//    travels at the schedule's speed, a retrograde jet, the ring flux fills the cavity beyond
+//    each plane, det F, the energy budget, nothing unphysical), and what it cannot is NOT JUDGED, not passed: the IB
+//    kernel (4h = 2.8 cm) is wider than the 1.6 cm pylorus, so the outflow and the pyloric flux are unresolved;
 //  - copies of the run's CSVs made wrong on purpose (a frozen wall, a reversed jet, a wave
 //    running backwards, a doubled activation power, a soft wall, a flipped outflow, a leak):
 //    each fails its check.
@@ -146,6 +146,13 @@ TEST(PeristalsisSmoke, RetrogradeJetAtTheContractingRing) {
   EXPECT_GT(j.at("retrograde_time_fraction").get<double>(), 0.6);    // measured 0.71
 }
 
+TEST(PeristalsisSmoke, RingFluxFillsTheCavityBeyondEachWavePlane) {
+  const auto r = summary().at("ring_flux_balance");
+  RecordProperty("ring_flux_max_error_relative", std::to_string(r.at("max_error_relative").get<double>()));
+  EXPECT_EQ(verdict(r), "PASS") << r.at("reason");
+  EXPECT_EQ(r.at("planes").size(), 8u);
+}
+
 TEST(PeristalsisSmoke, OutflowAndPyloricFluxAreNotJudgedAtThisGrid) {
   const auto s = summary();
   const auto o = s.at("outflow_volume_balance");
@@ -155,7 +162,7 @@ TEST(PeristalsisSmoke, OutflowAndPyloricFluxAreNotJudgedAtThisGrid) {
                 "outflow unresolved (kernel 4h = 2.8 cm wider than the pylorus d = 1.59 cm)"),
             std::string::npos)
       << o.at("reason");
-  EXPECT_EQ(verdict(s.at("flux_balance")), "NOT JUDGED");
+  EXPECT_EQ(verdict(s.at("pyloric_flux_balance")), "NOT JUDGED");
   // What is measured is still reported: a small volume leaves.
   EXPECT_GT(o.at("outflow_m3").get<double>(), 0);
   EXPECT_LT(o.at("outflow_fraction_of_initial_volume").get<double>(), 0.01);
@@ -180,6 +187,7 @@ TEST(PeristalsisSmoke, CopyOfTheRunGivesTheSummarysVerdicts) {
   const auto s = summary();
   EXPECT_EQ(to_string(rep.travel.verdict), verdict(s.at("contraction_travels")));
   EXPECT_EQ(to_string(rep.jet.verdict), verdict(s.at("retrograde_jet")));
+  EXPECT_EQ(to_string(rep.ring_flux.verdict), verdict(s.at("ring_flux_balance")));
   EXPECT_EQ(to_string(rep.outflow.verdict), verdict(s.at("outflow_volume_balance")));
   EXPECT_EQ(to_string(rep.energy.verdict), verdict(s.at("energy_budget")));
   EXPECT_NEAR(rep.energy.max_abs_residual_relative, s.at("energy_budget").at("max_abs_residual_relative").get<double>(),
@@ -212,10 +220,12 @@ TEST(PeristalsisSmoke, ReversedJetFails) {
   Perturbation reversed;
   reversed.select = is_axial;
   reversed.edit = [](double x, double) { return -x; };
-  const auto& jet = perturbed("reversed_jet", {}, reversed).jet;
-  EXPECT_LT(jet.retrograde_time_fraction, 0.5);
-  EXPECT_GT(jet.ring_volume_m3, 0);
-  EXPECT_EQ(jet.verdict, Verdict::Fail) << jet.reason;
+  const PeristalsisReport rep = perturbed("reversed_jet", {}, reversed);
+  EXPECT_LT(rep.jet.retrograde_time_fraction, 0.5);
+  EXPECT_GT(rep.jet.ring_volume_m3, 0);
+  EXPECT_EQ(rep.jet.verdict, Verdict::Fail) << rep.jet.reason;
+  // The wall's own volumes contradict the reversed flux.
+  EXPECT_EQ(rep.ring_flux.verdict, Verdict::Fail) << rep.ring_flux.reason;
 }
 
 TEST(PeristalsisSmoke, DoubledActivationPowerFailsTheEnergyBudget) {
