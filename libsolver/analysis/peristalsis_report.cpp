@@ -233,6 +233,12 @@ std::string to_string(Verdict v) {
   return "?";
 }
 
+int pylorus_plane(const ActivationSchedule& schedule) {
+  for (const auto& p : schedule.planes())
+    if (p.law == ActivationLaw::Hold) return p.plane;
+  return 0;
+}
+
 Case load_run_case(const std::string& run_dir) {
   return load_case((std::filesystem::path(run_dir) / kResolvedCaseFile).string());
 }
@@ -250,7 +256,7 @@ ReportSetup report_setup(const Case& c) {
   s.kernel_width_cells = kernel_width(c.structure->coupling.kernel);
   for (const auto& p : geom::read_planes_file(c.structure->sections).planes)
     s.planes.push_back({p.index, p.origin, p.normal});
-  s.pylorus_reference_note = "no static reference was computed for this report";
+  s.pylorus_reference_note = "no static solve of the wall was supplied";
   return s;
 }
 
@@ -371,12 +377,13 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
   const SectionSeries* py_section = hold ? find_section(run, hold->plane) : nullptr;
   py.tolerance = tol.pylorus_closure;
   py.kernel_support_m = setup.kernel_width_cells * setup.h_m;
-  std::string unresolved;  // empty when the grid resolves the pylorus
+  // Why the grid cannot judge the pylorus: "(kernel 4h = ... cm wider than ...)", empty when it can.
+  std::string unresolved;
   if (!py_section) {
     py.verdict = Verdict::NotJudged;
     py.reason = hold ? "sections.csv has no column of the pylorus plane " + std::to_string(hold->plane)
                      : "the schedule has no held (pyloric) plane";
-    unresolved = "pylorus unknown (" + py.reason + ")";
+    unresolved = "(" + py.reason + ")";
   } else {
     py.plane = hold->plane;
     const std::vector<double> rel = relative_area(*py_section);
@@ -384,8 +391,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     py.diameter_m = 2 * std::sqrt(py.rest_area_m2 / M_PI);
     py.resolved = py.kernel_support_m < py.diameter_m;
     if (!py.resolved)
-      unresolved = "outflow unresolved (kernel " + std::to_string(setup.kernel_width_cells) +
-                   "h = " + fmt(100 * py.kernel_support_m) +
+      unresolved = "(kernel " + std::to_string(setup.kernel_width_cells) + "h = " + fmt(100 * py.kernel_support_m) +
                    " cm wider than the pylorus d = " + fmt(100 * py.diameter_m) + " cm)";
     py.hold_start_s = hold->t_hold + tol.hold_settling_s;
     py.hold_end_s = t.back();
@@ -402,6 +408,10 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     } else if (!py.reference) {
       py.verdict = Verdict::NotJudged;
       why << "; static reference missing (" << setup.pylorus_reference_note << ")";
+    } else if (!py.reference->converged) {
+      py.verdict = Verdict::NotJudged;
+      why << "; the static solve did not converge (its area "
+          << fmt(py.reference->static_area_m2 / py.reference->rest_area_m2, "%.3f") << " of rest is not a reference)";
     } else if (!(py.reference->rest_area_m2 > 0) || !(py.reference->static_area_m2 < py.reference->rest_area_m2)) {
       py.verdict = Verdict::NotJudged;
       why << "; the static reference does not narrow the pylorus (rest " << fmt(py.reference->rest_area_m2)
@@ -411,11 +421,20 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
       const double closure = 1 - py.mean_relative_area, static_closure = 1 - py.static_relative_area;
       py.closure_error = std::abs(closure - static_closure) / static_closure;
       const bool ok = py.closure_error <= tol.pylorus_closure;
-      py.verdict = ok ? Verdict::Pass : Verdict::Fail;
       why << " vs static " << fmt(py.static_relative_area, "%.3f") << ": closure " << fmt(closure, "%.3f") << " vs "
-          << fmt(static_closure, "%.3f") << ", off by " << fmt(100 * py.closure_error, "%.0f") << "% ("
-          << (ok ? "<= " : "> ") << fmt(100 * tol.pylorus_closure, "%.0f") << "%)";
-      if (!py.resolved) why << "; note: " << unresolved;
+          << fmt(static_closure, "%.3f") << ", off by " << fmt(100 * py.closure_error, "%.0f") << "%";
+      if (!py.resolved) {
+        // The wall moves with the fluid velocity interpolated over the kernel; a kernel wider
+        // than the canal gives its opposite sides nearly the same velocity, so the grid itself
+        // holds the canal open.
+        py.verdict = Verdict::NotJudged;
+        why << "; pylorus unresolved " << unresolved
+            << ": the kernel spans the canal, whose sides then cannot close on "
+            << "each other";
+      } else {
+        py.verdict = ok ? Verdict::Pass : Verdict::Fail;
+        why << " (" << (ok ? "<= " : "> ") << fmt(100 * tol.pylorus_closure, "%.0f") << "%)";
+      }
     }
     py.reason = why.str();
   }
@@ -445,7 +464,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
       why << "the run ends before the hold";
     } else if (!unresolved.empty()) {
       b.verdict = Verdict::NotJudged;
-      why << "; " << unresolved;
+      why << "; outflow unresolved " << unresolved;
     } else {
       b.verdict = b.error_relative <= tol.ring_flux ? Verdict::Pass : Verdict::Fail;
       why << " (" << (b.verdict == Verdict::Pass ? "<= " : "> ") << fmt(100 * tol.ring_flux, "%.0f") << "%)";
@@ -498,7 +517,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
         << fmt(100 * out.end_balance_error_relative, "%.1f") << "%)";
     if (!unresolved.empty()) {
       out.verdict = Verdict::NotJudged;
-      why << "; " << unresolved << ": not judged at this grid";
+      why << "; outflow unresolved " << unresolved << ": not judged at this grid";
     } else if (!(out.outflow_m3 > 0)) {
       out.verdict = Verdict::Fail;
       why << "; no volume left through the pylorus";

@@ -42,7 +42,8 @@ struct PlaneFrame {
 /// sections: the area at rest and under the schedule's rest lengths at t_s.
 struct SectionAreaReference {
   double rest_area_m2 = 0, static_area_m2 = 0;
-  double t_s = 0;  ///< the time whose rest lengths the static solve used [s]
+  double t_s = 0;         ///< the time whose rest lengths the static solve used [s]
+  bool converged = true;  ///< false: the static solve stopped short (not judged then)
 };
 
 /// What the report needs besides the CSVs; report_setup fills it from the run's case.
@@ -54,6 +55,9 @@ struct ReportSetup {
   std::optional<SectionAreaReference> pylorus_reference;
   std::string pylorus_reference_note;  ///< why pylorus_reference is absent (shown in the summary)
 };
+
+/// The schedule's held (pyloric) plane, 0 if it has none.
+int pylorus_plane(const ActivationSchedule& schedule);
 
 /// RUN_DIR/case.resolved.json (the case the run wrote beside its outputs), parsed and validated
 /// like any case. Throws core::InputError naming the file.
@@ -109,8 +113,11 @@ struct ReportTolerances {
   // 20% leaves room for it and for the section monitor's discretisation of a narrow lumen.
   double ring_flux = 0.2;
   // Largest |measured closure - static closure| / static closure, closure = 1 - A/A0 [-]:
-  // once the hold has settled the fluid is nearly at rest, so the wall's closure is the
-  // static one, less what the fluid trapped in the canal resists; 25%.
+  // once the hold has settled the fluid in the canal is nearly at rest and its pressure
+  // (the Pa that drive the slow outflow) is small against the wall's kPa stresses, so the
+  // closure is the static one within a few %; 25% also allows for the section's sampling.
+  // Judged only where the kernel is narrower than the pylorus: at the smoke grid (4h = 2.8 cm
+  // over a 1.6 cm canal) the closure is half the static one (0.11 vs 0.21).
   double pylorus_closure = 0.25;
   // The "cavity volume change plus outflow balance within 2%" criterion, at every time [-].
   double volume_balance = 0.02;

@@ -143,7 +143,8 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
     pylorus.update({{"reference",
                      {{"rest_area_m2", py.reference->rest_area_m2},
                       {"static_area_m2", py.reference->static_area_m2},
-                      {"t_s", py.reference->t_s}}},
+                      {"t_s", py.reference->t_s},
+                      {"converged", py.reference->converged}}},
                     {"static_relative_area", jnum(py.static_relative_area)},
                     {"closure_error", jnum(py.closure_error)}});
   else

@@ -513,6 +513,10 @@ TEST(PeristalsisReport, UnresolvedPylorusIsNotJudgedAndSaysWhy) {
             std::string::npos)
       << rep.outflow.reason;
   EXPECT_EQ(rep.flux.verdict, Verdict::NotJudged);
+  // The closure is measured and compared, but not judged: the kernel spans the canal.
+  EXPECT_NEAR(rep.pylorus.closure_error, std::abs(0.30 - 0.32) / 0.32, 1e-9);
+  EXPECT_EQ(rep.pylorus.verdict, Verdict::NotJudged);
+  EXPECT_NE(rep.pylorus.reason.find("pylorus unresolved (kernel 4h = 5.6 cm"), std::string::npos) << rep.pylorus.reason;
   EXPECT_EQ(rep.overall(), Verdict::NotJudged);
   // Not judged does not hide a failure elsewhere.
   Synthetic s;
@@ -535,6 +539,13 @@ TEST(PeristalsisReport, PylorusClosureAgainstTheStaticReference) {
   const auto& bad = report_of("closure_bad", {}, deeper).pylorus;
   EXPECT_NEAR(bad.closure_error, 0.5, 1e-9);
   EXPECT_EQ(bad.verdict, Verdict::Fail);
+
+  // A static solve that stopped short is no reference.
+  ReportSetup unconverged = setup();
+  unconverged.pylorus_reference->converged = false;
+  const auto& stopped = report_of("closure_unconverged", {}, unconverged).pylorus;
+  EXPECT_EQ(stopped.verdict, Verdict::NotJudged);
+  EXPECT_NE(stopped.reason.find("the static solve did not converge"), std::string::npos) << stopped.reason;
 
   // No reference: the measured closure is reported, the check is not judged, the note says why.
   ReportSetup none = setup();
@@ -675,7 +686,8 @@ TEST(PeristalsisReport, SummaryFilesSayWhatPassedAndWhy) {
   EXPECT_EQ(j.at("verdict").get<std::string>(), "FAIL");
   EXPECT_FALSE(j.at("pass").get<bool>());
   EXPECT_EQ(j.at("failed"), nlohmann::json::array({"wall_det_F"}));
-  EXPECT_EQ(j.at("not_judged"), nlohmann::json::array({"pyloric_flux_balance", "outflow_volume_balance"}));
+  EXPECT_EQ(j.at("not_judged"),
+            nlohmann::json::array({"pyloric_flux_balance", "pylorus_closure", "outflow_volume_balance"}));
   EXPECT_EQ(j.at("contraction_travels").at("verdict").get<std::string>(), "PASS");
   EXPECT_EQ(j.at("contraction_travels").at("planes").size(), 8u);
   EXPECT_NEAR(j.at("contraction_travels").at("planes")[4].at("t_min_area_s").get<double>(), 2.30, 1e-9);
@@ -691,7 +703,7 @@ TEST(PeristalsisReport, SummaryFilesSayWhatPassedAndWhy) {
 
   std::ifstream md_in(fs::path(dir) / "summary.md");
   const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(md.find("**Overall: FAIL** - 6 passed, 1 failed, 2 not judged"), std::string::npos) << md;
+  EXPECT_NE(md.find("**Overall: FAIL** - 5 passed, 1 failed, 3 not judged"), std::string::npos) << md;
   EXPECT_NE(md.find("- **PASS** 1. The contraction travels with the schedule: 8 of 8 planes"), std::string::npos);
   EXPECT_NE(md.find("- **FAIL** 7. The wall stays nearly incompressible: max over time of the P99"), std::string::npos);
   EXPECT_NE(md.find("- **NOT JUDGED** 6. Some volume leaves, and the cavity loses what leaves:"), std::string::npos);
