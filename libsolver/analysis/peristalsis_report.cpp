@@ -106,7 +106,9 @@ void travel(const PeristalsisRun& run, const ReportSetup& setup, const ReportTol
     pw.t_min_area_s = run.t_s[r];
     pw.lag_s = pw.t_min_area_s - pw.t_avg_s;
     pw.min_relative_area = relative[w][r];
-    pw.timed = 1 - pw.min_relative_area >= tol.min_contraction;
+    // A plane whose window the rows do not cover yet (an unfinished run) has no minimum to time.
+    pw.window_covered = wave[w]->t_b <= run.t_s.back();
+    pw.timed = pw.window_covered && 1 - pw.min_relative_area >= tol.min_contraction;
     const auto p = std::find_if(position.begin(), position.end(), [&](const auto& q) { return q.first == pw.plane; });
     if (p != position.end()) pw.position_m = p->second;
     if (pw.timed) {
@@ -138,8 +140,13 @@ void travel(const PeristalsisRun& run, const ReportSetup& setup, const ReportTol
   }
 
   std::ostringstream why;
+  const long covered_planes =
+      std::count_if(tr.planes.begin(), tr.planes.end(), [](const PlaneWave& p) { return p.window_covered; });
   const std::string timing = std::to_string(tr.timed_planes) + " of " + std::to_string(wave.size()) +
-                             " planes narrow by >= " + fmt(100 * tol.min_contraction) + "%";
+                             " planes narrow by >= " + fmt(100 * tol.min_contraction) + "%" +
+                             (covered_planes < static_cast<long>(wave.size())
+                                  ? " (" + std::to_string(wave.size() - covered_planes) + " windows after the last row)"
+                                  : "");
   // Two timed planes at least: one plane's minimum shows a contraction, not that it travels.
   if (tr.timed_planes < 2) {
     tr.verdict = Verdict::Fail;

@@ -145,7 +145,8 @@ struct PlaneWave {
   double t_min_area_s = 0;       ///< time of the row with the smallest A(t)/A(0) [s]
   double lag_s = 0;              ///< t_min_area_s - t_avg_s [s]
   double min_relative_area = 0;  ///< that smallest A(t)/A(0) [-]
-  bool timed = false;            ///< narrowed by at least min_contraction: judged
+  bool window_covered = false;   ///< the rows reach t_b
+  bool timed = false;            ///< window covered and narrowed by at least min_contraction: judged
 };
 
 /// Consecutive rows in which the same plane has the smallest relative area.

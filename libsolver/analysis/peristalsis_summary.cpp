@@ -66,6 +66,7 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
                       {"t_min_area_s", p.t_min_area_s},
                       {"lag_s", p.lag_s},
                       {"min_relative_area", jnum(p.min_relative_area)},
+                      {"window_covered", p.window_covered},
                       {"timed", p.timed}});
   for (const auto& r : tr.ring)
     ring.push_back({{"plane", r.plane}, {"t_start_s", r.t_start_s}, {"t_end_s", r.t_end_s}});
@@ -247,7 +248,8 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   for (const Entry& e : list) (e.verdict == Verdict::Pass ? pass : e.verdict == Verdict::Fail ? fail : not_judged)++;
   md << "# Gastric peristalsis (Example 1): observations\n\n"
      << "Run folder: `" << rep.dir << "`, " << rep.rows << " rows, t = 0 .. " << num(rep.final_time_s)
-     << " s, grid h = " << num(1000 * rep.h_m) << " mm.\n\n"
+     << " s, grid h = " << num(1000 * rep.h_m) << " mm"
+     << (rep.cost.from_run_summary ? "" : " (unfinished: no run_summary.json; judged on the rows so far)") << ".\n\n"
      << "**Overall: " << to_string(rep.overall()) << "** - " << pass << " passed, " << fail << " failed, " << not_judged
      << " not judged"
      << (not_judged ? " (NOT JUDGED = this run cannot tell: the grid does not resolve what is measured, or a "
@@ -277,7 +279,10 @@ std::string summary_markdown(const PeristalsisReport& rep) {
         "|---|---|---|---|---|---|---|\n";
   for (const auto& p : tr.planes)
     md << "| " << p.plane << " | " << num(100 * p.position_m) << " | " << num(p.t_avg_s) << " | " << num(p.t_min_area_s)
-       << " | " << num(p.lag_s) << " | " << num(p.min_relative_area) << " | " << (p.timed ? "yes" : "no (too weak)")
+       << " | " << num(p.lag_s) << " | " << num(p.min_relative_area) << " | "
+       << (p.timed            ? "yes"
+           : p.window_covered ? "no (too weak)"
+                              : "no (window after the last row)")
        << " |\n";
   md << "\nContracting ring during the wave (Gaussian plane of smallest A/A0):\n\n| plane | from t [s] | to t [s] "
         "|\n|---|---|---|\n";

@@ -646,12 +646,18 @@ TEST(PeristalsisReport, CostFromSummaryOrDiagnostics) {
   EXPECT_NEAR(sum.summary->coupling_s, 30, 1e-12);
 }
 
-TEST(PeristalsisReport, UnfinishedRunKeepsTheCommonRows) {
+TEST(PeristalsisReport, UnfinishedRunKeepsTheCommonRowsAndTimesOnlyTheWindowsItCovers) {
   Synthetic s;
-  s.section_rows = 500;
+  s.section_rows = 500;  // t = 0 .. 2.495 s
   const PeristalsisRun run = read_peristalsis_run(write_run("running", s));
   EXPECT_EQ(run.t_s.size(), 500u);
   EXPECT_EQ(run.sections.front().area_m2.size(), 500u);
+  // Planes 4..7 (t_b <= 2.25 s) are timed; 8..11 end later, their "minimum" is the last row.
+  const auto& tr = compute_peristalsis_report(run, setup()).travel;
+  EXPECT_EQ(tr.timed_planes, 4);
+  for (const auto& p : tr.planes) EXPECT_EQ(p.window_covered, p.plane <= 7) << p.plane;
+  EXPECT_EQ(tr.verdict, Verdict::Pass) << tr.reason;
+  EXPECT_NE(tr.reason.find("(4 windows after the last row)"), std::string::npos) << tr.reason;
 }
 
 TEST(PeristalsisReport, BrokenFilesNameTheCulprit) {
