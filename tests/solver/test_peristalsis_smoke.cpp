@@ -169,6 +169,15 @@ TEST(PeristalsisSmoke, OutflowAndPyloricFluxAreNotJudgedAtThisGrid) {
   EXPECT_NE(s.at("verdict").get<std::string>(), "PASS");  // not judged is not a pass
 }
 
+TEST(PeristalsisSmoke, PylorusNarrowsButItsClosureIsNotJudgedAtThisGrid) {
+  const auto p = summary().at("pylorus_closure");
+  RecordProperty("pylorus_mean_relative_area", std::to_string(p.at("mean_relative_area").get<double>()));
+  EXPECT_EQ(verdict(p), "NOT JUDGED") << p.at("reason");
+  EXPECT_EQ(p.at("plane").get<int>(), 12);
+  EXPECT_LT(p.at("mean_relative_area").get<double>(), 0.95);  // measured 0.89: it does narrow
+  EXPECT_GT(p.at("mean_relative_area").get<double>(), 0.5);
+}
+
 TEST(PeristalsisSmoke, WallAndEnergyBudget) {
   const auto s = summary();
   const auto w = s.at("wall_det_F"), e = s.at("energy_budget"), p = s.at("nothing_unphysical");
