@@ -247,6 +247,7 @@ StepReport FlowSolver::step(double dt) {
     if (stage == 0 || varying_force) sum_force_sources(stage_time[stage], rho_);
     cell_viscosity(s.level_set, mu_);
     convective_rhs(g, unknowns_, advect_, rho_, u_stage_, flux_a_, flux_b_, rhs_rho_, rhs_m_);
+    if (stage == 0) report.advection_power = face_inner_product(s.velocity, rhs_m_) * g.cell_volume();
     add_viscous_force(g, unknowns_, u_stage_, mu_, rhs_m_);
     const double inv_h = 1.0 / g.h;
     const double w_old = alpha[stage], w_new = 1 - alpha[stage];
@@ -300,6 +301,8 @@ StepReport FlowSolver::step(double dt) {
   // previous <- u^n, velocity <- u*, then correct u* in place.
   std::swap(s.previous_velocity, s.velocity);
   std::swap(s.velocity, u_stage_);
+  double twice_energy_before = 0;
+  for (int c = 0; c < 3; ++c) twice_energy_before += face_weighted_square(s.velocity.c[c], rho_.c[c], c);
   for (int c = 0; c < 3; ++c) {
     const std::ptrdiff_t sc = g.stride(c);
     double* u = s.velocity.c[c].data();
@@ -308,6 +311,9 @@ StepReport FlowSolver::step(double dt) {
                   [&](int, int, int, std::ptrdiff_t i) { u[i] -= dt * beta[i] * (q[i] - q[i - sc]) * inv_h; });
   }
   fill_velocity_ghosts(g, bc, s.velocity);
+  double twice_energy_after = 0;
+  for (int c = 0; c < 3; ++c) twice_energy_after += face_weighted_square(s.velocity.c[c], rho_.c[c], c);
+  report.projection_energy_loss = 0.5 * (twice_energy_before - twice_energy_after) * g.cell_volume();
   for_each_cell(g, [&](std::ptrdiff_t i) { s.pressure[i] += q[i]; });
   fill_pressure_ghosts(g, bc, s.pressure);
   s.has_previous_velocity = true;
@@ -359,25 +365,44 @@ void FlowSolver::reinitialise_level_set() {
   reinitialise(par_.grid, par_.boundaries, state_.level_set, phi0_, cap);
 }
 
+double FlowSolver::face_inner_product(const FaceField& a, const FaceField& b) const {
+  const Grid& g = par_.grid;
+  double sum = 0;
+  for (int c = 0; c < 3; ++c) {
+    const FaceBox& box = unknowns_[c];
+    const Field& x = a.c[c];
+    const Field& y = b.c[c];
+#pragma omp parallel for schedule(static) reduction(+ : sum) if (g.threaded())
+    for (int k = box.lo[2]; k < box.hi[2]; ++k)
+      for (int j = box.lo[1]; j < box.hi[1]; ++j)
+        for (int i = box.lo[0]; i < box.hi[0]; ++i) {
+          const std::ptrdiff_t at = g.index(i, j, k);
+          sum += x[at] * y[at];
+        }
+  }
+  return sum;
+}
+
+double FlowSolver::face_weighted_square(const Field& u, const Field& w, int c) const {
+  const Grid& g = par_.grid;
+  const FaceBox& box = unknowns_[c];
+  double sum = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum) if (g.threaded())
+  for (int k = box.lo[2]; k < box.hi[2]; ++k)
+    for (int j = box.lo[1]; j < box.hi[1]; ++j)
+      for (int i = box.lo[0]; i < box.hi[0]; ++i) {
+        const std::ptrdiff_t at = g.index(i, j, k);
+        sum += w[at] * u[at] * u[at];
+      }
+  return sum;
+}
+
 double FlowSolver::viscous_power() const {
   const Grid& g = par_.grid;
   cell_viscosity(state_.level_set, diagnostic_mu_);
   for (Field& f : viscous_force_.c) std::fill(f.begin(), f.end(), 0.0);
   add_viscous_force(g, unknowns_, state_.velocity, diagnostic_mu_, viscous_force_);
-  double power = 0;
-  for (int c = 0; c < 3; ++c) {
-    const FaceBox& b = unknowns_[c];
-    const Field& u = state_.velocity.c[c];
-    const Field& f = viscous_force_.c[c];
-#pragma omp parallel for schedule(static) reduction(+ : power) if (g.threaded())
-    for (int k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int j = b.lo[1]; j < b.hi[1]; ++j)
-        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
-          const std::ptrdiff_t at = g.index(i, j, k);
-          power += u[at] * f[at];
-        }
-  }
-  return power * g.cell_volume();
+  return face_inner_product(state_.velocity, viscous_force_) * g.cell_volume();
 }
 
 Diagnostics FlowSolver::diagnostics() const {

@@ -61,6 +61,10 @@ struct StepReport {
   PoissonStats poisson;
   double max_divergence = 0;  ///< max |div u| after projection [1/s]
   bool reinitialised = false;
+  // The step's terms of the kinetic-energy budget the viscous and force powers do not cover:
+  double advection_power = 0;         ///< sum of u^n . (convective momentum rhs at t^n) h^3 [W]; 0 for a
+                                      ///< skew-symmetric scheme, < 0 for the limiter's numerical dissipation
+  double projection_energy_loss = 0;  ///< KE(u*) - KE(u^{n+1}) [J]: what the projection removes
 };
 
 struct Diagnostics {
@@ -141,6 +145,10 @@ class FlowSolver {
   void check_state(const char* where) const;
   double max_divergence(const FaceField& u) const;
   double viscous_power() const;
+  /// sum over the unknown faces of a . b (no volume factor).
+  double face_inner_product(const FaceField& a, const FaceField& b) const;
+  /// sum over component c's unknown faces of w u^2 (no volume factor).
+  double face_weighted_square(const Field& u, const Field& w, int c) const;
   /// body_force_ = sum of the sources at time t with face density rho.
   void sum_force_sources(double t, const FaceField& rho);
 

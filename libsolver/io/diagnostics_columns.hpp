@@ -19,6 +19,10 @@ inline constexpr Name dt_limit{"dt_limit", ""};
 inline constexpr Name kinetic_energy{"kinetic_energy_J", "J"};
 /// The discrete viscous term's power (minus the dissipation rate), <= 0.
 inline constexpr Name viscous_power{"viscous_power_W", "W"};
+/// The step's convective term's power at its start (< 0: the limiter's numerical dissipation) and
+/// the kinetic energy its projection removed.
+inline constexpr Name advection_power{"advection_power_W", "W"};
+inline constexpr Name projection_energy_loss{"projection_energy_loss_J", "J"};
 inline constexpr Name max_speed{"max_speed_m_s", "m/s"};
 inline constexpr Name max_divergence{"max_div_1_s", "1/s"};
 inline constexpr Name inside_volume{"inside_volume_m3", "m^3"};

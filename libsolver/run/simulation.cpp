@@ -176,6 +176,8 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
       csv_column(col::dt_limit, [this](std::ostream& o) { o << (initial_row_ ? "initial" : to_string(row_.limit)); }),
       csv_column(col::kinetic_energy, [&d](std::ostream& o) { o << d.kinetic_energy; }),
       csv_column(col::viscous_power, [&d](std::ostream& o) { o << d.viscous_power; }),
+      csv_column(col::advection_power, [this](std::ostream& o) { o << row_.fluid.advection_power; }),
+      csv_column(col::projection_energy_loss, [this](std::ostream& o) { o << row_.fluid.projection_energy_loss; }),
       csv_column(col::max_speed, [&d](std::ostream& o) { o << d.max_speed; }),
       // Row 0 has no step: its divergence is the initial field's.
       csv_column(
