@@ -298,6 +298,8 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
                                                      &run.J_deviation_p50,
                                                      &run.J_deviation_p99,
                                                      &run.inverted_elements};
+  if (!run.advection_power_W.empty()) columns.push_back(&run.advection_power_W);
+  if (!run.projection_energy_loss_J.empty()) columns.push_back(&run.projection_energy_loss_J);
   for (const auto& s : run.sections) {
     for (const auto* c : {&s.area_m2, &s.axial_mean_m_s, &s.axial_min_m_s, &s.axial_max_m_s}) columns.push_back(c);
     if (!s.distal_volume_m3.empty()) columns.push_back(&s.distal_volume_m3);
@@ -585,6 +587,28 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     }
   }
   en.max_abs_residual_relative = en.max_activation_work_J > 0 ? en.max_abs_residual_J / en.max_activation_work_J : kInf;
+  // The projection's loss is per step, so the sum over rows needs a row per step.
+  bool row_per_step = true;
+  for (std::size_t r = 1; r < n; ++r) row_per_step = row_per_step && run.step[r] - run.step[r - 1] == 1;
+  en.closure_tolerance = tol.energy_closure;
+  en.has_closure_terms = !run.advection_power_W.empty() && row_per_step;
+  if (en.has_closure_terms) {
+    const std::vector<double> advection = cumulative(t, run.advection_power_W);
+    double projection = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (r > 0) projection += run.projection_energy_loss_J[r];
+      const double e = run.kinetic_energy_J[r] + run.elastic_energy_J[r];
+      const double closed = e - e0 - w_act[r] - visc[r] - advection[r] + projection;
+      if (std::abs(closed) > en.max_abs_closed_residual_J || std::isnan(closed) || r == 0) {
+        en.max_abs_closed_residual_J = std::abs(closed);
+        en.max_abs_closed_residual_time_s = t[r];
+      }
+    }
+    en.final_advection_work_J = advection.back();
+    en.final_projection_loss_J = projection;
+    en.max_abs_closed_residual_relative =
+        en.max_activation_work_J > 0 ? en.max_abs_closed_residual_J / en.max_activation_work_J : kInf;
+  }
   {
     std::ostringstream why;
     if (!(en.max_activation_work_J > 0)) {
@@ -592,11 +616,21 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
       why << "no activation work was done (max W_act " << fmt(en.max_activation_work_J) << " J)";
     } else {
       const bool ok = en.max_abs_residual_relative <= tol.energy_residual;
-      en.verdict = ok ? Verdict::Pass : Verdict::Fail;
+      const bool closed = !en.has_closure_terms || en.max_abs_closed_residual_relative <= tol.energy_closure;
+      en.verdict = ok && closed ? Verdict::Pass : Verdict::Fail;
       why << "max |E - E0 - W_act + D| " << fmt(100 * en.max_abs_residual_relative, "%.0f") << "% of max W_act "
           << fmt(en.max_activation_work_J) << " J (" << (ok ? "<= " : "> ") << fmt(100 * tol.energy_residual, "%.0f")
-          << "%); at the end dE " << fmt(en.final_energy_J - e0) << " J = W_act " << fmt(en.final_activation_work_J)
+          << "%)";
+      if (en.has_closure_terms)
+        why << ", with the numerical dissipation A and projection loss P "
+            << fmt(100 * en.max_abs_closed_residual_relative) << "% (" << (closed ? "<= " : "> ")
+            << fmt(100 * tol.energy_closure) << "%)";
+      else
+        why << " (no advection_power_W/projection_energy_loss_J rows per step: the budget's closure not checked)";
+      why << "; at the end dE " << fmt(en.final_energy_J - e0) << " J = W_act " << fmt(en.final_activation_work_J)
           << " J - D " << fmt(en.final_viscous_dissipation_J) << " J + residual " << fmt(en.final_residual_J) << " J";
+      if (en.has_closure_terms)
+        why << " (A " << fmt(en.final_advection_work_J) << " J, P " << fmt(en.final_projection_loss_J) << " J)";
     }
     en.reason = why.str();
   }

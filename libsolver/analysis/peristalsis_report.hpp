@@ -132,6 +132,12 @@ struct ReportTolerances {
   // the residual and doubles max W_act, which gives at least 0.5 even without numerical
   // dissipation: 0.4 separates the two.
   double energy_residual = 0.4;
+  // Largest max_t |E - E0 - W_act + D - A + P| / max_t W_act, A = int advection power dt (the
+  // numerical dissipation, <= 0), P = the energy the projections removed [-]: with every term
+  // the budget is an identity of the discrete scheme up to the time quadrature of the powers;
+  // the smoke run (to 2.3 s) and the demo (to 2.1 s) close it to 1e-4. 1% is a hundred times
+  // that, and fifty times below the 0.5 of a doubled activation power.
+  double energy_closure = 0.01;
 };
 
 enum class Verdict { Pass, Fail, NotJudged };
@@ -273,6 +279,13 @@ struct EnergyObservation {
   double max_abs_residual_J = 0, max_abs_residual_time_s = 0;
   double max_abs_residual_relative = 0;  ///< / max_activation_work_J
   double tolerance = 0;
+  /// With the run's advection power and projection losses (has_closure_terms): A, P and what
+  /// the budget leaves with them, closed = residual - A + P.
+  bool has_closure_terms = false;
+  double final_advection_work_J = 0, final_projection_loss_J = 0;
+  double max_abs_closed_residual_J = 0, max_abs_closed_residual_time_s = 0;
+  double max_abs_closed_residual_relative = 0;  ///< / max_activation_work_J
+  double closure_tolerance = 0;
   Verdict verdict = Verdict::Fail;
   std::string reason;
 };

@@ -33,6 +33,8 @@ class CsvColumns {
     for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
       if (line.empty() || line == "\r") continue;
       const std::vector<std::string> fields = split(line);
+      // A last line without its newline is one a running solver is still writing.
+      if (in.eof() && fields.size() < names_.size()) break;
       if (fields.size() != names_.size())
         throw std::runtime_error(path + ": line " + std::to_string(line_no) + " has " + std::to_string(fields.size()) +
                                  " fields, the header has " + std::to_string(names_.size()));
@@ -137,6 +139,10 @@ PeristalsisRun read_peristalsis_run(const std::string& dir) {
   run.wall_s = diag.column(columns::wall.name, n);
   run.kinetic_energy_J = diag.column(columns::kinetic_energy.name, n);
   run.viscous_power_W = diag.column(columns::viscous_power.name, n);
+  if (diag.has(columns::advection_power.name) && diag.has(columns::projection_energy_loss.name)) {
+    run.advection_power_W = diag.column(columns::advection_power.name, n);
+    run.projection_energy_loss_J = diag.column(columns::projection_energy_loss.name, n);
+  }
   run.cavity_volume_m3 = diag.column(columns::cavity_volume.name, n);
   run.outflow_rate_m3_s = diag.column(columns::outflow_rate.name, n);
   run.outflow_m3 = diag.column(columns::outflow.name, n);

@@ -32,8 +32,11 @@ struct RunSummaryRecord {
 struct PeristalsisRun {
   std::string dir;
   std::vector<double> step, t_s, wall_s;
-  std::vector<double> kinetic_energy_J;            ///< fluid kinetic energy of the whole box (wall included) [J]
-  std::vector<double> viscous_power_W;             ///< power of the discrete viscous term, <= 0 [W]
+  std::vector<double> kinetic_energy_J;  ///< fluid kinetic energy of the whole box (wall included) [J]
+  std::vector<double> viscous_power_W;   ///< power of the discrete viscous term, <= 0 [W]
+  /// The convective term's power (< 0: the scheme's numerical dissipation) [W] and the kinetic
+  /// energy each step's projection removed [J]; empty in runs from before they were written.
+  std::vector<double> advection_power_W, projection_energy_loss_J;
   std::vector<double> cavity_volume_m3;            ///< volume inside the deformed inner wall [m^3]
   std::vector<double> outflow_rate_m3_s;           ///< flux out through the open duodenal end [m^3/s]
   std::vector<double> outflow_m3;                  ///< cumulative volume out through that end [m^3]
@@ -54,8 +57,10 @@ struct PeristalsisRun {
 /// Outputs:
 ///   returns the columns above, read by header name (other columns are ignored); the section
 ///   planes are the i of the area_<i>_m2 headers, each of which needs its axial_mean_<i>_m_s,
-///   axial_min_<i>_m_s and axial_max_<i>_m_s (distal_volume_<i>_m3 is read when present). When one file has more rows
-///   than the other (a running solver appends to both in turn) only the rows both have are kept.
+///   axial_min_<i>_m_s and axial_max_<i>_m_s (distal_volume_<i>_m3, advection_power_W and
+///   projection_energy_loss_J are read when present). When one file has more rows
+///   than the other (a running solver appends to both in turn) only the rows both have are kept,
+///   and a last line without its newline and with too few fields (being written) is left out.
 /// Throws std::runtime_error, one line naming the file, on a missing file or column, a row
 ///   with the wrong number of fields, a non-numeric or non-finite value (with its line, column
 ///   and text), sections.csv and diagnostics.csv disagreeing on a row's step, or a

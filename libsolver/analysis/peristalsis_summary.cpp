@@ -181,7 +181,14 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
                  {"max_abs_residual_J", jnum(en.max_abs_residual_J)},
                  {"max_abs_residual_time_s", en.max_abs_residual_time_s},
                  {"max_abs_residual_relative", jnum(en.max_abs_residual_relative)},
-                 {"tolerance", en.tolerance}});
+                 {"tolerance", en.tolerance},
+                 {"has_closure_terms", en.has_closure_terms},
+                 {"final_advection_work_J", jnum(en.final_advection_work_J)},
+                 {"final_projection_loss_J", jnum(en.final_projection_loss_J)},
+                 {"max_abs_closed_residual_J", jnum(en.max_abs_closed_residual_J)},
+                 {"max_abs_closed_residual_time_s", en.max_abs_closed_residual_time_s},
+                 {"max_abs_closed_residual_relative", jnum(en.max_abs_closed_residual_relative)},
+                 {"closure_tolerance", en.closure_tolerance}});
   json physical = verdict_json(ph.verdict, ph.reason);
   physical.update({{"all_finite", ph.all_finite},
                    {"rows_with_inverted_elements", ph.rows_with_inverted_elements},
@@ -374,7 +381,10 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "E = fluid kinetic (whole box, the wall included) + elastic energy; W_act = int activation power dt; D = "
         "-int viscous power dt; residual = E - E(0) - W_act + D (the scheme's numerical dissipation, <= 0). "
         "Pass: max abs(residual) <= "
-     << num(100 * en.tolerance, "%.0f") << "% of max W_act.\n\n"
+     << num(100 * en.tolerance, "%.0f")
+     << "% of max W_act, and where the run writes the advection power and the projections' loss, the "
+        "budget with them, max abs(residual - A + P) <= "
+     << num(100 * en.closure_tolerance) << "% of max W_act.\n\n"
      << "| quantity | value |\n|---|---|\n"
      << "| E(0) [J] | " << num(en.initial_energy_J) << " |\n"
      << "| E(end) [J] | " << num(en.final_energy_J) << " |\n"
@@ -385,6 +395,13 @@ std::string summary_markdown(const PeristalsisReport& rep) {
      << "| max abs(residual) [J] | " << num(en.max_abs_residual_J) << " at t = " << num(en.max_abs_residual_time_s)
      << " s |\n"
      << "| max abs(residual) / max W_act | " << num(en.max_abs_residual_relative) << " |\n";
+  if (en.has_closure_terms)
+    md << "| A(end) = int advection power dt (numerical dissipation) [J] | " << num(en.final_advection_work_J)
+       << " |\n| P(end) = energy the projections removed [J] | " << num(en.final_projection_loss_J)
+       << " |\n| max abs(residual - A + P) [J] | " << num(en.max_abs_closed_residual_J)
+       << " at t = " << num(en.max_abs_closed_residual_time_s)
+       << " s |\n| max abs(residual - A + P) / max W_act (pass: <= " << num(en.closure_tolerance) << ") | "
+       << num(en.max_abs_closed_residual_relative) << " |\n";
 
   const auto& ph = rep.physical;
   md << "\n## 9. Nothing unphysical: " << bold(ph.verdict) << "\n\n"

@@ -115,6 +115,8 @@ std::string write_run(const std::string& name, const Synthetic& s) {
   fs::create_directories(dir);
 
   const std::vector<std::string> diag_names = {"step",
+                                               "advection_power_W",
+                                               "projection_energy_loss_J",
                                                "t_s",
                                                "dt_s",
                                                "kinetic_energy_J",
@@ -148,6 +150,8 @@ std::string write_run(const std::string& name, const Synthetic& s) {
     v["dt_s"] = text(kDt);
     v["kinetic_energy_J"] = text(0.25 * energy);
     v["viscous_power_W"] = text(-0.3 * activation_power(t));
+    v["advection_power_W"] = text(-0.1 * activation_power(t));  // the scheme's 10%
+    v["projection_energy_loss_J"] = "0";
     v["max_speed_m_s"] = "0.1";
     v["wall_s"] = text(5 + 0.1 * k);
     v["cavity_volume_m3"] = text(kV0 - s.volume_loss_per_outflow * q);
@@ -582,6 +586,10 @@ TEST(PeristalsisReport, EnergyBudgetClosesAndDoubledActivationFails) {
   EXPECT_NEAR(ok.final_energy_J - ok.initial_energy_J, 0.6 * w_max, 1e-12);
   EXPECT_NEAR(ok.final_residual_J, -0.1 * w_max, 1e-5 * w_max);
   EXPECT_NEAR(ok.max_abs_residual_relative, 0.1, 1e-5);
+  // With the numerical dissipation the budget closes to the quadrature of W_act.
+  ASSERT_TRUE(ok.has_closure_terms);
+  EXPECT_NEAR(ok.final_advection_work_J, -0.1 * w_max, 1e-5 * w_max);
+  EXPECT_LT(ok.max_abs_closed_residual_relative, 1e-5);
   EXPECT_EQ(ok.verdict, Verdict::Pass) << ok.reason;
 
   // Doubled activation power: residual -1.1 W_act against max 2 W_act.
@@ -589,6 +597,7 @@ TEST(PeristalsisReport, EnergyBudgetClosesAndDoubledActivationFails) {
   s.activation_factor = 2;
   const auto& doubled = report_of("energy_doubled", s).energy;
   EXPECT_NEAR(doubled.max_abs_residual_relative, 0.55, 1e-5);
+  EXPECT_NEAR(doubled.max_abs_closed_residual_relative, 0.5, 1e-5);
   EXPECT_EQ(doubled.verdict, Verdict::Fail);
 
   // Halved: energy appears from nowhere, residual +0.4 W_act against max 0.5 W_act.
@@ -597,6 +606,23 @@ TEST(PeristalsisReport, EnergyBudgetClosesAndDoubledActivationFails) {
   EXPECT_NEAR(halved.max_abs_residual_relative, 0.8, 1e-5);
   EXPECT_GT(halved.final_residual_J, 0);
   EXPECT_EQ(halved.verdict, Verdict::Fail);
+
+  // Numerical dissipation that the advection power does not account for (10% of W_act more
+  // lost than the scheme reports): within the 40% of the plain budget, but the closure fails.
+  PeristalsisRun run = read_peristalsis_run(write_run("energy_unaccounted", {}));
+  for (std::size_t r = 0; r < run.t_s.size(); ++r) run.advection_power_W[r] = 0;
+  const auto& unaccounted = compute_peristalsis_report(run, setup()).energy;
+  EXPECT_NEAR(unaccounted.max_abs_residual_relative, 0.1, 1e-5);
+  EXPECT_NEAR(unaccounted.max_abs_closed_residual_relative, 0.1, 1e-5);
+  EXPECT_EQ(unaccounted.verdict, Verdict::Fail) << unaccounted.reason;
+
+  // A run from before the advection power was written: the plain budget only, and it says so.
+  run.advection_power_W.clear();
+  run.projection_energy_loss_J.clear();
+  const auto& plain = compute_peristalsis_report(run, setup()).energy;
+  EXPECT_FALSE(plain.has_closure_terms);
+  EXPECT_EQ(plain.verdict, Verdict::Pass) << plain.reason;
+  EXPECT_NE(plain.reason.find("the budget's closure not checked"), std::string::npos) << plain.reason;
 }
 
 TEST(PeristalsisReport, PhysicalChecksAndInvertedElement) {
@@ -649,7 +675,10 @@ TEST(PeristalsisReport, CostFromSummaryOrDiagnostics) {
 TEST(PeristalsisReport, UnfinishedRunKeepsTheCommonRowsAndTimesOnlyTheWindowsItCovers) {
   Synthetic s;
   s.section_rows = 500;  // t = 0 .. 2.495 s
-  const PeristalsisRun run = read_peristalsis_run(write_run("running", s));
+  const std::string dir = write_run("running", s);
+  // The solver is halfway through writing the next row.
+  std::ofstream(fs::path(dir) / "sections.csv", std::ios::app) << "500,2.5,0.00";
+  const PeristalsisRun run = read_peristalsis_run(dir);
   EXPECT_EQ(run.t_s.size(), 500u);
   EXPECT_EQ(run.sections.front().area_m2.size(), 500u);
   // Planes 4..7 (t_b <= 2.25 s) are timed; 8..11 end later, their "minimum" is the last row.
