@@ -457,7 +457,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     b.name = "pyloric section flux vs outflow";
     b.flux_label = "int Q_" + std::to_string(py.plane) + " dt, Q = axial_mean * area";
     b.target_label = "outflow over the hold";
-    b.tolerance = tol.ring_flux;
+    b.tolerance = tol.pyloric_flux;
     std::vector<double> q(n);
     for (std::size_t r = 0; r < n; ++r) q[r] = py_section->axial_mean_m_s[r] * py_section->area_m2[r];
     b.flux_integral_m3 = integrate(t, q, fx.t_start_s, fx.t_end_s);
@@ -475,8 +475,8 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
       b.verdict = Verdict::NotJudged;
       why << "; outflow unresolved " << unresolved;
     } else {
-      b.verdict = b.error_relative <= tol.ring_flux ? Verdict::Pass : Verdict::Fail;
-      why << " (" << (b.verdict == Verdict::Pass ? "<= " : "> ") << fmt(100 * tol.ring_flux, "%.0f") << "%)";
+      b.verdict = b.error_relative <= tol.pyloric_flux ? Verdict::Pass : Verdict::Fail;
+      why << " (" << (b.verdict == Verdict::Pass ? "<= " : "> ") << fmt(100 * tol.pyloric_flux, "%.0f") << "%)";
     }
     b.reason = why.str();
     fx.balances.push_back(b);

@@ -111,7 +111,10 @@ struct ReportTolerances {
   // The volume between the pyloric section and the open end changes only with the pylorus'
   // area, which is held: its change over the hold is a few % of the canal's volume, and
   // 20% leaves room for it and for the section monitor's discretisation of a narrow lumen.
-  double ring_flux = 0.2;
+  // Judged only where the kernel is narrower than the pylorus: at the smoke grid the volume
+  // beyond plane 12 changes over the hold by 80% of the outflow, and the section flux has the
+  // wrong sign.
+  double pyloric_flux = 0.2;
   // Largest |measured closure - static closure| / static closure, closure = 1 - A/A0 [-]:
   // once the hold has settled the fluid in the canal is nearly at rest and its pressure
   // (the Pa that drive the slow outflow) is small against the wall's kPa stresses, so the
