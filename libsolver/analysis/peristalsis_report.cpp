@@ -381,7 +381,8 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
                 (ok ? "<= " : "> ") + fmt(100 * tol.ring_flux_balance, "%.0f") + "%)";
   }
 
-  // 5. The pylorus: its band over the hold, and whether the grid resolves it at all.
+  // 5. The pylorus: its band over the hold, and whether the grid resolves it at all (4 and 6
+  // need the latter, hence first).
   PylorusObservation& py = rep.pylorus;
   const SectionSeries* py_section = hold ? find_section(run, hold->plane) : nullptr;
   py.tolerance = tol.pylorus_closure;
