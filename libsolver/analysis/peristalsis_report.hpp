@@ -138,8 +138,8 @@ struct ReportTolerances {
   // Largest max_t |E - E0 - W_act + D - A + P| / max_t W_act, A = int advection power dt (the
   // numerical dissipation, <= 0), P = the energy the projections removed [-]: with every term
   // the budget is an identity of the discrete scheme up to the time quadrature of the powers;
-  // the smoke run (to 2.3 s) and the demo (to 2.1 s) close it to 1e-4. 1% is a hundred times
-  // that, and fifty times below the 0.5 of a doubled activation power.
+  // the smoke run closes it to 5e-4 (1e-4 up to t = 2.3 s; the demo 1.2e-4 up to 2.1 s). 1% is
+  // twenty times that, and fifty times below the 0.5 of a doubled activation power.
   double energy_closure = 0.01;
 };
 

@@ -188,7 +188,7 @@ TEST(PeristalsisSmoke, WallAndEnergyBudget) {
   EXPECT_EQ(verdict(p), "PASS") << p.at("reason");
   EXPECT_EQ(p.at("rows_with_inverted_elements").get<int>(), 0);
   // The scheme only removes energy: the residual at the end is a loss, and it is the advection
-  // term's numerical dissipation (with the projections' loss the budget closes, measured 1e-4).
+  // term's numerical dissipation (with the projections' loss the budget closes: 5e-4 of max W_act).
   EXPECT_LT(e.at("final_residual_J").get<double>(), 0);
   ASSERT_TRUE(e.at("has_closure_terms").get<bool>());
   RecordProperty("energy_closed_residual_relative",
