@@ -120,6 +120,65 @@ TEST(StructureRun, ActivatedTubeRunsWritesEverythingAndRestartsBitForBit) {
   EXPECT_LT(dV, 0);
   EXPECT_LT(std::abs(dV + out), 0.02 * std::abs(dV));
 
+  // Energy: the coupling's two sides agree (adjoint spreading and interpolation); the fluid's
+  // dKE = (G . U) dt + viscous + advection - projection loss closes to round-off (each term is
+  // the discrete one, the trapezoid rule integrates the powers); the structure's
+  // dE_el = W_act - (G . U) dt closes to the explicit midpoint predictor's first-order time
+  // error (measured: 1.1% of W_act at structure cfl 0.9, 0.54% at 0.45).
+  const std::size_t dt_s = column(dh, "dt_s"), ke = column(dh, "kinetic_energy_J"), el = column(dh, "elastic_energy_J"),
+                    p_act = column(dh, "activation_power_W"), p_visc = column(dh, "viscous_power_W"),
+                    p_adv = column(dh, "advection_power_W"), loss = column(dh, "projection_energy_loss_J"),
+                    p_fluid = column(dh, "fluid_force_power_W"), p_struct = column(dh, "structure_force_power_W");
+  double work_act = 0, work_coupling = 0, work_visc = 0, work_adv = 0, removed = 0, max_coupling_gap = 0,
+         max_coupling = 0;
+  for (std::size_t r = 1; r < diag.size(); ++r) {
+    const double step = diag[r][dt_s];
+    work_act += 0.5 * step * (diag[r][p_act] + diag[r - 1][p_act]);
+    work_visc += 0.5 * step * (diag[r][p_visc] + diag[r - 1][p_visc]);
+    work_adv += step * diag[r][p_adv];
+    work_coupling += step * diag[r][p_struct];
+    removed += diag[r][loss];
+    max_coupling_gap = std::max(max_coupling_gap, std::abs(diag[r][p_fluid] - diag[r][p_struct]));
+    max_coupling = std::max(max_coupling, std::abs(diag[r][p_struct]));
+  }
+  const double d_el = diag.back()[el] - diag.front()[el], d_ke = diag.back()[ke] - diag.front()[ke];
+  const double structure_residual = d_el - (work_act - work_coupling);
+  const double fluid_residual = d_ke - (work_coupling + work_visc + work_adv - removed);
+  RecordProperty("activation_work_J", test::sci(work_act));
+  RecordProperty("structure_budget_residual_relative", test::sci(structure_residual / work_act));
+  RecordProperty("fluid_budget_residual_relative", test::sci(fluid_residual / work_coupling));
+  RecordProperty("coupling_power_gap_relative", test::sci(max_coupling_gap / max_coupling));
+  EXPECT_GT(work_act, 0);  // shortening stretched fibers stores energy
+  EXPECT_GT(work_coupling, 0);
+  EXPECT_LT(work_visc, 0);
+  EXPECT_LT(max_coupling_gap, 1e-8 * max_coupling);
+  EXPECT_LT(std::abs(structure_residual), 0.02 * work_act);
+  EXPECT_LT(std::abs(fluid_residual), 1e-5 * work_coupling);
+
+  // Between two section planes a < b the volume V_a - V_b (volumes beyond each plane) changes by
+  // what flows in through a minus what flows out through b: d(V_a - V_b) = integral of Q_a - Q_b,
+  // Q = axial mean velocity times lumen area. The sections sample the velocity on an h/2 lattice
+  // and the wall leaks through the kernel, as the cavity balance above (2%).
+  for (int a = 1; a <= 3; ++a) {
+    const int b = a + 1;
+    const std::size_t va = column(sh, "distal_volume_" + std::to_string(a) + "_m3"),
+                      vb = column(sh, "distal_volume_" + std::to_string(b) + "_m3"),
+                      qa = column(sh, "axial_mean_" + std::to_string(a) + "_m_s"),
+                      qb = column(sh, "axial_mean_" + std::to_string(b) + "_m_s"),
+                      aa = column(sh, "area_" + std::to_string(a) + "_m2"),
+                      ab = column(sh, "area_" + std::to_string(b) + "_m2");
+    double inflow = 0;
+    for (std::size_t r = 1; r < sec.size(); ++r) {
+      auto net = [&](std::size_t row) { return sec[row][qa] * sec[row][aa] - sec[row][qb] * sec[row][ab]; };
+      inflow += 0.5 * diag[r][dt_s] * (net(r) + net(r - 1));
+    }
+    const double change = (sec.back()[va] - sec.back()[vb]) - (sec.front()[va] - sec.front()[vb]);
+    RecordProperty("between_planes_" + std::to_string(a) + "_" + std::to_string(b) + "_relative",
+                   test::sci(std::abs(change - inflow) / std::abs(change)));
+    EXPECT_LT(change, 0) << "planes " << a << "-" << b;  // the contracting band draws the lumen in
+    EXPECT_LT(std::abs(change - inflow), 0.02 * std::abs(change)) << "planes " << a << "-" << b;
+  }
+
   for (const char* f : {"structure.pvd", "fields.pvd", "run.pvd", "midplane_frames.csv", "run_summary.json",
                         "checkpoint.json", "structure_000000.vtu"})
     EXPECT_TRUE(fs::exists(kDir / "whole" / f)) << f;
