@@ -1,6 +1,6 @@
 # Structure, activation and coupling tests: each compares with an outside number
 # (finite differences, adjointness, analytic solutions, the paper's Table 2).
-foreach(name constitutive activation coupling static ibfe ibfe_tube output monitor distal_volume run bodies checkpoint)
+foreach(name constitutive activation coupling static ibfe ibfe_tube output monitor distal_volume run bodies checkpoint pylorus_reference)
   add_executable(test_solver_structure_${name} test_${name}.cpp)
   target_link_libraries(test_solver_structure_${name} PRIVATE gisim_solver GTest::gtest_main)
   target_compile_definitions(test_solver_structure_${name} PRIVATE
