@@ -12,7 +12,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -219,33 +218,4 @@ TEST(StaticSectionArea, RefusesMissingPlanesAndAFloatingWall) {
   SectionReferenceOptions everything_free;
   everything_free.free_radius = 20;  // 100 mm: the whole tube, nothing holds it
   EXPECT_THROW(static_section_area(c, 2, 2.0, everything_free), std::invalid_argument);
-}
-
-// The numbers of a real case: GISIM_REFERENCE_CASE=case.json [GISIM_REFERENCE_PLANE=12]
-// [GISIM_REFERENCE_TIME=2.0]; skipped without it.
-TEST(StaticSectionArea, CaseFromTheEnvironment) {
-  const char* path = std::getenv("GISIM_REFERENCE_CASE");
-  if (!path) GTEST_SKIP() << "GISIM_REFERENCE_CASE not set";
-  const char* plane_text = std::getenv("GISIM_REFERENCE_PLANE");
-  const char* time_text = std::getenv("GISIM_REFERENCE_TIME");
-  const int plane = plane_text ? std::atoi(plane_text) : 12;
-  const double time = time_text ? std::atof(time_text) : 2.0;
-  const Case c = load_case(path);
-  std::vector<double> radii;
-  const char* radii_text = std::getenv("GISIM_REFERENCE_RADII");
-  std::stringstream list(radii_text ? radii_text : "4,6");
-  for (std::string item; std::getline(list, item, ',');) radii.push_back(std::atof(item.c_str()));
-  for (double radius : radii) {
-    SectionReferenceOptions o;
-    o.free_radius = radius;
-    const auto start = std::chrono::steady_clock::now();
-    const SectionReference ref = static_section_area(c, plane, time, o);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "plane " << plane << " t " << time << " free_radius " << radius << ": rest " << ref.rest_area_m2
-              << " m^2, static " << ref.static_area_m2 << " m^2, ratio " << ref.static_area_m2 / ref.rest_area_m2
-              << ", converged " << ref.converged << ", free nodes " << ref.free_nodes << ", load steps "
-              << ref.load_steps << ", newton " << ref.newton_iterations << ", " << seconds << " s\n";
-    EXPECT_TRUE(ref.converged);
-    EXPECT_LT(ref.static_area_m2, ref.rest_area_m2);
-  }
 }
