@@ -2,7 +2,7 @@
 //
 //   gisim run CASE.json [--out DIR] [--restart RUN_DIR|checkpoint.json] [--threads N] [--quiet]
 //   gisim check CASE.json
-//   gisim report RUN_DIR [--out DIR]
+//   gisim report RUN_DIR [--out DIR] [--no-static-reference]
 //   gisim schedule SCHEDULE.json [--from 0 --to 4 --step 0.005]
 //   gisim wall-view RUN_DIR --time T --out FILE.dat [--field lambda|J|fiber_stretch]
 //
@@ -22,6 +22,7 @@
 #include <iostream>
 
 #include "libsolver/analysis/peristalsis_report.hpp"
+#include "libsolver/analysis/pylorus_reference.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/schedule_table.hpp"
 #include "libsolver/io/wall_view.hpp"
@@ -88,6 +89,7 @@ int gisim_main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "validate a case and print it with all defaults resolved");
   check->add_option("case", case_path, "case file (JSON)")->required();
   std::string run_dir, report_dir;
+  bool no_static_reference = false;
   CLI::App* report = app.add_subcommand(
       "report", "check a finished peristalsis run against the paper's observations; write summary.md/json");
   report
@@ -97,6 +99,8 @@ int gisim_main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingDirectory);
   report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
+  report->add_flag("--no-static-reference", no_static_reference,
+                   "skip the static solve of the wall that the pylorus closure is judged against (not judged then)");
   std::string schedule_path;
   gisim::solver::ScheduleSampling sampling;
   CLI::App* schedule = app.add_subcommand(
@@ -126,8 +130,24 @@ int gisim_main(int argc, char** argv) {
   if (report->parsed()) {
     try {
       const gisim::solver::Case run_case = gisim::solver::load_run_case(run_dir);
-      const gisim::solver::ReportSetup setup = gisim::solver::report_setup(run_case);
+      gisim::solver::ReportSetup setup = gisim::solver::report_setup(run_case);
       const gisim::solver::PeristalsisRun r = gisim::solver::read_peristalsis_run(run_dir);
+      // The pylorus is judged against the wall's static equilibrium under the rest lengths of
+      // the run's last row: at the end of a finished run every Gaussian ring has relaxed and only
+      // the hold acts.
+      const int pylorus = gisim::solver::pylorus_plane(setup.schedule);
+      if (no_static_reference) {
+        setup.pylorus_reference_note = "skipped: --no-static-reference";
+      } else if (pylorus > 0 && !r.t_s.empty()) {
+        try {
+          const gisim::solver::SectionReference ref =
+              gisim::solver::static_section_area(run_case, pylorus, r.t_s.back());
+          setup.pylorus_reference =
+              gisim::solver::SectionAreaReference{ref.rest_area_m2, ref.static_area_m2, r.t_s.back(), ref.converged};
+        } catch (const std::exception& e) {
+          setup.pylorus_reference_note = std::string("the static solve failed: ") + e.what();
+        }
+      }
       const gisim::solver::PeristalsisReport rep = gisim::solver::compute_peristalsis_report(r, setup);
       if (report_dir.empty()) report_dir = run_dir;
       std::filesystem::create_directories(report_dir);

@@ -176,6 +176,13 @@ TEST(PeristalsisSmoke, PylorusNarrowsButItsClosureIsNotJudgedAtThisGrid) {
   EXPECT_EQ(p.at("plane").get<int>(), 12);
   EXPECT_LT(p.at("mean_relative_area").get<double>(), 0.95);  // measured 0.89: it does narrow
   EXPECT_GT(p.at("mean_relative_area").get<double>(), 0.5);
+  // `gisim report` solved the wall alone: it closes further (0.79) than the coupled run, whose
+  // 2.8 cm kernel spans the 1.6 cm canal.
+  ASSERT_FALSE(p.at("reference").is_null()) << p.at("reason");
+  EXPECT_TRUE(p.at("reference").at("converged").get<bool>());
+  RecordProperty("pylorus_static_relative_area", std::to_string(p.at("static_relative_area").get<double>()));
+  EXPECT_LT(p.at("static_relative_area").get<double>(), p.at("mean_relative_area").get<double>());
+  EXPECT_GT(p.at("static_relative_area").get<double>(), 0.64);  // the 0.8 rest length squared at most
 }
 
 TEST(PeristalsisSmoke, WallAndEnergyBudget) {
