@@ -85,14 +85,15 @@ struct ReportTolerances {
   // so a lag that is the same at every plane leaves the speed unchanged; only a lag that
   // drifts along the stomach changes it. The lag check alone still admits a drift of 0.4 s over
   // the ~1.5 s between the first and last timed centres (ratios 0.8 .. 1.4); 10% allows a
-  // drift of 0.15 s, about the spread of the rings' response times, and the smoke run
-  // (h = 7 mm) measures 1%.
+  // drift of 0.15 s, about the spread of the rings' response times; the smoke run
+  // (h = 7 mm) measures 1%, the demo (h = 5 mm) 2%.
   double speed_ratio = 0.1;
   // Smallest share of the wave's time with retrograde mean flow at the ring [-]. In the closed
   // stomach a narrowing ring squeezes the distal compartment, whose fluid can only go back
   // through the ring, so the flow there is retrograde while the ring contracts; the ring hands
   // over to the next, deeper plane near its area minimum, so contraction is about half of the
-  // wave or more (smoke run: a ring's contraction is 60% of its time as the ring); a relaxing
+  // wave or more (smoke run: a ring's contraction is 60% of its time as the ring; retrograde
+  // 71% of the wave, the demo 72%); a relaxing
   // ring draws fluid from both sides (mixed sign). Retrograde for more than half of the wave,
   // with a net retrograde volume through the ring (a second condition, so that a sign that
   // flips at random cannot pass), is the jet; a wall pumping forward or not moving has ~0.
@@ -101,7 +102,8 @@ struct ReportTolerances {
   // wave's planes, V_i the cavity volume beyond plane i [-]. The identity is exact for a wall
   // that moves with the fluid; what breaks it is the section flux's quadrature on the grid
   // and fluid slipping through the immersed wall. The smoke run (h = 7 mm) measures 0.02 - 0.07
-  // at most planes, 0.15 at plane 10; a reversed or missing section flux gives 1 - 2.
+  // at most planes, 0.15 at plane 10, the demo (h = 5 mm) 0.01 - 0.04; a reversed or missing
+  // section flux gives 1 - 2.
   double ring_flux_balance = 0.25;
   // Time after the pylorus reaches its hold (t_hold) before "the hold" starts [s]: the hold's
   // C^1 ramp is 1 s long, so the wall follows it closely; at the smoke grid the pyloric area
@@ -126,19 +128,19 @@ struct ReportTolerances {
   double volume_balance = 0.02;
   // Largest P99 over time of |det F - 1| [-]. |ln J| ~ p / kappa with the wall's pressure p at
   // most the largest fiber stress the schedule can make, C'/lambda_min (1/lambda_min - 1) =
-  // 8 kPa at lambda_min = 0.5 (C' = 4 kPa), over kappa = 40 kPa = 100 C: 0.2. The smoke run
-  // measures 0.10.
+  // 8 kPa at lambda_min = 0.5 (C' = 4 kPa), over kappa = 40 kPa = 100 C: 0.2. The smoke and
+  // demo runs measure 0.10 (at plane 11, r_max 0.5, t = 3 s).
   double J_deviation_p99 = 0.2;
   // Largest max_t |E(t) - E(0) - W_act(t) + D(t)| / max_t W_act(t) [-]. The scheme only
   // removes energy (upwind advection, time stepping), so the residual is <= 0 and shrinks with
-  // h; the smoke run (h = 7 mm) measures 0.32. A doubled activation power adds -W_act(t) to
+  // h; the smoke run (h = 7 mm) measures 0.32, the demo (h = 5 mm) 0.27. A doubled activation power adds -W_act(t) to
   // the residual and doubles max W_act, which gives at least 0.5 even without numerical
   // dissipation: 0.4 separates the two.
   double energy_residual = 0.4;
   // Largest max_t |E - E0 - W_act + D - A + P| / max_t W_act, A = int advection power dt (the
   // numerical dissipation, <= 0), P = the energy the projections removed [-]: with every term
   // the budget is an identity of the discrete scheme up to the time quadrature of the powers;
-  // the smoke run closes it to 5e-4 (1e-4 up to t = 2.3 s; the demo 1.2e-4 up to 2.1 s). 1% is
+  // the smoke run closes it to 5e-4, the demo to 3.6e-4 (1e-4 up to t = 2.2 s). 1% is
   // twenty times that, and fifty times below the 0.5 of a doubled activation power.
   double energy_closure = 0.01;
 };

@@ -9,10 +9,13 @@
 // the culprit.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -746,4 +749,25 @@ TEST(PeristalsisReport, SummaryFilesSayWhatPassedAndWhy) {
             std::string::npos);
   EXPECT_NE(md.find("ring speed 8 cm/s vs schedule 8 cm/s"), std::string::npos);
   EXPECT_NE(md.find("## 1. The contraction travels: **PASS**"), std::string::npos);
+}
+
+TEST(PeristalsisReport, CommandLineNeedsTheRunsOwnCase) {
+  // The schedule, h and the planes come from RUN_DIR/case.resolved.json: a folder without it
+  // is bad input (exit 1, one line naming the file), and the old --activation flag is gone.
+  const std::string dir = write_run("cli", {});
+  const std::string gisim = std::string(GISIM_TOOLS_DIR) + "/gisim";
+  const std::string log = dir + "/cli.log";
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((gisim + " report " + args + " > " + log + " 2>&1").c_str());
+    std::ifstream in(log);
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                          std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  };
+  const auto [code, text] = run(dir);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(text.find(dir + "/case.resolved.json: cannot open the file"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  const auto [old_code, old_text] = run(dir + " --activation " + GISIM_DATA_DIR + "/activation_table2.json");
+  EXPECT_EQ(old_code, 1);
+  EXPECT_NE(old_text.find("--activation"), std::string::npos) << old_text;
 }
