@@ -325,7 +325,8 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   const auto& fx = rep.flux;
   md << "\n## 4. Pyloric flux over the hold: " << bold(fx.verdict) << "\n\n"
      << "Over the hold, t = " << num(fx.t_start_s) << " .. " << num(fx.t_end_s)
-     << " s; Q = axial_mean * area through a section (m^3/s, positive toward the pylorus).\n\n"
+     << " s; Q = axial_mean * area through a section (m^3/s, positive toward the pylorus). Pass: each "
+        "balance within its tolerance; not judged where the IB kernel is wider than the pylorus.\n\n"
      << "| balance | flux integral [m^3] | should equal [m^3] | rel. error | tolerance | verdict |\n"
         "|---|---|---|---|---|---|\n";
   for (const auto& b : fx.balances)
