@@ -116,3 +116,23 @@ $(ACTIVATION_OUT)/lambda_window_vs_literal.png: $(DATA)/activation_table2.json $
 
 .PHONY: activation-plot
 activation-plot: $(ACTIVATION_OUT)/lambda_window_vs_literal.png
+
+# Grid convergence and box margin of Example 1: smoke (h = 7 mm), demo (5 mm) and standard
+# (2.5 mm) side by side, with the observed order and a Richardson estimate of each observation,
+# and the demo at 3 (its own), 6 and 10 cells of margin. Each run is the pipeline above (runs
+# already finished are kept); the table, json and plot go to results/peristalsis/convergence/.
+# The standard run takes about 75 min on 2 cores, the whole study about 2 h.
+PERI_CONVERGENCE := $(RESULTS)/peristalsis/convergence
+.PHONY: peristalsis-convergence
+peristalsis-convergence:
+	@for v in "PRESET=smoke" "PRESET=demo" "PRESET=standard" "PRESET=demo MARGIN_CELLS=6" "PRESET=demo MARGIN_CELLS=10"; do \
+	  $(MAKE) --no-print-directory -f $(REPO)/pipelines/Makefile peristalsis $$v || exit 1; \
+	done
+	mkdir -p $(PERI_CONVERGENCE)
+	$(BIN)/gisim convergence --grid smoke=$(RESULTS)/peristalsis/smoke/run --grid demo=$(RESULTS)/peristalsis/demo/run \
+	  --grid standard=$(RESULTS)/peristalsis/standard/run --margin "3 cells"=$(RESULTS)/peristalsis/demo/run \
+	  --margin "6 cells"=$(RESULTS)/peristalsis/demo_margin6/run --margin "10 cells"=$(RESULTS)/peristalsis/demo_margin10/run \
+	  --out $(PERI_CONVERGENCE)
+	gnuplot -e "dat='$(PERI_CONVERGENCE)/convergence.dat'; png='$(PERI_CONVERGENCE)/convergence.png'" \
+	  $(REPO)/pipelines/peristalsis_convergence.gp
+	@echo "peristalsis-convergence: $(PERI_CONVERGENCE)/convergence.md, convergence.png"

@@ -3,6 +3,7 @@
 //   gisim run CASE.json [--out DIR] [--restart RUN_DIR|checkpoint.json] [--threads N] [--quiet]
 //   gisim check CASE.json
 //   gisim report RUN_DIR [--out DIR] [--no-static-reference]
+//   gisim convergence --grid LABEL=RUN_DIR... [--margin LABEL=RUN_DIR...] --out DIR
 //   gisim schedule SCHEDULE.json [--from 0 --to 4 --step 0.005]
 //   gisim wall-view RUN_DIR --time T --out FILE.dat [--field lambda|J|fiber_stretch]
 //
@@ -21,8 +22,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "libsolver/analysis/convergence_study.hpp"
 #include "libsolver/analysis/peristalsis_report.hpp"
-#include "libsolver/analysis/pylorus_reference.hpp"
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/schedule_table.hpp"
 #include "libsolver/io/wall_view.hpp"
@@ -101,6 +102,14 @@ int gisim_main(int argc, char** argv) {
   report->add_option("--out", report_dir, "folder for summary.md and summary.json (default: the run folder)");
   report->add_flag("--no-static-reference", no_static_reference,
                    "skip the static solve of the wall that the pylorus closure is judged against (not judged then)");
+  std::vector<std::string> study_grids, study_margins;
+  std::string study_dir;
+  CLI::App* convergence = app.add_subcommand(
+      "convergence", "judge peristalsis runs at several grids (and box margins) and tabulate them side by side");
+  convergence->add_option("--grid", study_grids, "LABEL=RUN_DIR of a grid run, coarse to fine (three give an order)")
+      ->required();
+  convergence->add_option("--margin", study_margins, "LABEL=RUN_DIR of a box-margin run, the reference first");
+  convergence->add_option("--out", study_dir, "folder for convergence.md/json/dat")->required();
   std::string schedule_path;
   gisim::solver::ScheduleSampling sampling;
   CLI::App* schedule = app.add_subcommand(
@@ -129,31 +138,40 @@ int gisim_main(int argc, char** argv) {
 
   if (report->parsed()) {
     try {
-      const gisim::solver::Case run_case = gisim::solver::load_run_case(run_dir);
-      gisim::solver::ReportSetup setup = gisim::solver::report_setup(run_case);
-      const gisim::solver::PeristalsisRun r = gisim::solver::read_peristalsis_run(run_dir);
-      // The pylorus is judged against the wall's static equilibrium under the rest lengths of
-      // the run's last row: at the end of a finished run every Gaussian ring has relaxed and only
-      // the hold acts.
-      const int pylorus = gisim::solver::pylorus_plane(setup.schedule);
-      if (no_static_reference) {
-        setup.pylorus_reference_note = "skipped: --no-static-reference";
-      } else if (pylorus > 0 && !r.t_s.empty()) {
-        try {
-          const gisim::solver::SectionReference ref =
-              gisim::solver::static_section_area(run_case, pylorus, r.t_s.back());
-          setup.pylorus_reference =
-              gisim::solver::SectionAreaReference{ref.rest_area_m2, ref.static_area_m2, r.t_s.back(), ref.converged};
-        } catch (const std::exception& e) {
-          setup.pylorus_reference_note = std::string("the static solve failed: ") + e.what();
-        }
-      }
-      const gisim::solver::PeristalsisReport rep = gisim::solver::compute_peristalsis_report(r, setup);
+      const gisim::solver::PeristalsisReport rep = gisim::solver::judge_peristalsis_run(run_dir, !no_static_reference);
       if (report_dir.empty()) report_dir = run_dir;
       std::filesystem::create_directories(report_dir);
       gisim::solver::write_peristalsis_summary(rep, report_dir);
       std::printf("gisim report: %s/summary.md: %s\n", report_dir.c_str(),
                   gisim::solver::to_string(rep.overall()).c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gisim: error: %s\n", e.what());
+      return 1;
+    }
+  }
+
+  if (convergence->parsed()) {
+    try {
+      // LABEL=DIR: each run judged like `gisim report`, then tabulated.
+      auto judge = [](const std::vector<std::string>& items) {
+        std::vector<gisim::solver::StudyRun> runs;
+        for (const std::string& item : items) {
+          const std::size_t eq = item.find('=');
+          if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+            throw std::runtime_error("'" + item + "': expected LABEL=RUN_DIR");
+          const std::string label = item.substr(0, eq), dir = item.substr(eq + 1);
+          const gisim::solver::PeristalsisReport rep = gisim::solver::judge_peristalsis_run(dir);
+          const long cells = rep.cost.summary ? rep.cost.summary->cells : 0;
+          runs.push_back(gisim::solver::study_run(label, rep, cells));
+          std::fprintf(stderr, "gisim convergence: %s (%s): %s\n", label.c_str(), dir.c_str(),
+                       gisim::solver::to_string(rep.overall()).c_str());
+        }
+        return runs;
+      };
+      std::filesystem::create_directories(study_dir);
+      gisim::solver::write_convergence_study(judge(study_grids), judge(study_margins), study_dir);
+      std::printf("gisim convergence: %s/convergence.md\n", study_dir.c_str());
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gisim: error: %s\n", e.what());

@@ -1,5 +1,7 @@
 #include "libsolver/analysis/peristalsis_report.hpp"
 
+#include "libsolver/analysis/pylorus_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -676,6 +678,26 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
     cost.wall_per_step_s = cost.steps > 0 ? (run.wall_s.back() - run.wall_s.front()) / cost.steps : 0;
   }
   return rep;
+}
+
+PeristalsisReport judge_peristalsis_run(const std::string& run_dir, bool static_reference) {
+  const Case run_case = load_run_case(run_dir);
+  ReportSetup setup = report_setup(run_case);
+  const PeristalsisRun run = read_peristalsis_run(run_dir);
+  // At the end of a finished run every Gaussian ring has relaxed and only the hold acts.
+  const int pylorus = pylorus_plane(setup.schedule);
+  if (!static_reference) {
+    setup.pylorus_reference_note = "skipped: --no-static-reference";
+  } else if (pylorus > 0 && !run.t_s.empty()) {
+    try {
+      const SectionReference ref = static_section_area(run_case, pylorus, run.t_s.back());
+      setup.pylorus_reference =
+          SectionAreaReference{ref.rest_area_m2, ref.static_area_m2, run.t_s.back(), ref.converged};
+    } catch (const std::exception& e) {
+      setup.pylorus_reference_note = std::string("the static solve failed: ") + e.what();
+    }
+  }
+  return compute_peristalsis_report(run, setup);
 }
 
 }  // namespace gisim::solver

@@ -349,6 +349,13 @@ struct PeristalsisReport {
 PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const ReportSetup& setup,
                                              const ReportTolerances& tol = {});
 
+/// What `gisim report` does short of writing: the run folder's case.resolved.json, its setup
+/// with the pylorus judged against the wall's static equilibrium under the rest lengths of the
+/// last row (skipped with static_reference false; a failed static solve becomes the setup's
+/// note), the CSVs, and the report. Throws like load_run_case, read_peristalsis_run and
+/// compute_peristalsis_report.
+PeristalsisReport judge_peristalsis_run(const std::string& run_dir, bool static_reference = true);
+
 /// Writes out_dir/summary.md (one verdict line per observation, then the tables, then the
 /// cost) and out_dir/summary.json (the same numbers, SI, keys snake_case with the unit in the
 /// name), each through core::write_atomically.
