@@ -568,7 +568,6 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
 
   // 8. Energy budget.
   EnergyObservation& en = rep.energy;
-  en.tolerance = tol.energy_residual;
   const std::vector<double> w_act = cumulative(t, run.activation_power_W);
   const std::vector<double> visc = cumulative(t, run.viscous_power_W);
   const double e0 = run.kinetic_energy_J[0] + run.elastic_energy_J[0];
@@ -618,18 +617,20 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
       en.verdict = Verdict::NotJudged;
       why << "no activation work was done (max W_act " << fmt(en.max_activation_work_J) << " J)";
     } else {
-      const bool ok = en.max_abs_residual_relative <= tol.energy_residual;
-      const bool closed = !en.has_closure_terms || en.max_abs_closed_residual_relative <= tol.energy_closure;
-      en.verdict = ok && closed ? Verdict::Pass : Verdict::Fail;
-      why << "max |E - E0 - W_act + D| " << fmt(100 * en.max_abs_residual_relative, "%.0f") << "% of max W_act "
-          << fmt(en.max_activation_work_J) << " J (" << (ok ? "<= " : "> ") << fmt(100 * tol.energy_residual, "%.0f")
-          << "%)";
+      // Without the advection power and projection losses the residual mixes the scheme's
+      // numerical dissipation (which shrinks with h) with any real error: nothing to judge.
+      const bool closed = en.has_closure_terms && en.max_abs_closed_residual_relative <= tol.energy_closure;
+      en.verdict = !en.has_closure_terms ? Verdict::NotJudged : closed ? Verdict::Pass : Verdict::Fail;
       if (en.has_closure_terms)
-        why << ", with the numerical dissipation A and projection loss P "
-            << fmt(100 * en.max_abs_closed_residual_relative) << "% (" << (closed ? "<= " : "> ")
-            << fmt(100 * tol.energy_closure) << "%)";
+        why << "max |E - E0 - W_act + D - A + P| " << fmt(100 * en.max_abs_closed_residual_relative)
+            << "% of max W_act " << fmt(en.max_activation_work_J) << " J (" << (closed ? "<= " : "> ")
+            << fmt(100 * tol.energy_closure)
+            << "%), A the advection scheme's numerical dissipation, P the projections' loss; without them "
+            << fmt(100 * en.max_abs_residual_relative, "%.0f") << "% (the numerical dissipation, not judged)";
       else
-        why << " (no advection_power_W/projection_energy_loss_J rows per step: the budget's closure not checked)";
+        why << "the run has no advection_power_W/projection_energy_loss_J columns: the budget cannot be closed (max "
+               "|E - E0 - W_act + D| "
+            << fmt(100 * en.max_abs_residual_relative, "%.0f") << "% of max W_act)";
       why << "; at the end dE " << fmt(en.final_energy_J - e0) << " J = W_act " << fmt(en.final_activation_work_J)
           << " J - D " << fmt(en.final_viscous_dissipation_J) << " J + residual " << fmt(en.final_residual_J) << " J";
       if (en.has_closure_terms)

@@ -131,12 +131,6 @@ struct ReportTolerances {
   // 8 kPa at lambda_min = 0.5 (C' = 4 kPa), over kappa = 40 kPa = 100 C: 0.2. The smoke and
   // demo runs measure 0.10 (at plane 11, r_max 0.5, t = 3 s).
   double J_deviation_p99 = 0.2;
-  // Largest max_t |E(t) - E(0) - W_act(t) + D(t)| / max_t W_act(t) [-]. The scheme only
-  // removes energy (upwind advection, time stepping), so the residual is <= 0 and shrinks with
-  // h; the smoke run (h = 7 mm) measures 0.32, the demo (h = 5 mm) 0.27. A doubled activation power adds -W_act(t) to
-  // the residual and doubles max W_act, which gives at least 0.5 even without numerical
-  // dissipation: 0.4 separates the two.
-  double energy_residual = 0.4;
   // Largest max_t |E - E0 - W_act + D - A + P| / max_t W_act, A = int advection power dt (the
   // numerical dissipation, <= 0), P = the energy the projections removed [-]: with every term
   // the budget is an identity of the discrete scheme up to the time quadrature of the powers;
@@ -282,8 +276,7 @@ struct EnergyObservation {
   double final_viscous_dissipation_J = 0;
   double final_residual_J = 0;
   double max_abs_residual_J = 0, max_abs_residual_time_s = 0;
-  double max_abs_residual_relative = 0;  ///< / max_activation_work_J
-  double tolerance = 0;
+  double max_abs_residual_relative = 0;  ///< / max_activation_work_J (the numerical dissipation's share)
   /// With the run's advection power and projection losses (has_closure_terms): A, P and what
   /// the budget leaves with them, closed = residual - A + P.
   bool has_closure_terms = false;

@@ -181,7 +181,6 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
                  {"max_abs_residual_J", jnum(en.max_abs_residual_J)},
                  {"max_abs_residual_time_s", en.max_abs_residual_time_s},
                  {"max_abs_residual_relative", jnum(en.max_abs_residual_relative)},
-                 {"tolerance", en.tolerance},
                  {"has_closure_terms", en.has_closure_terms},
                  {"final_advection_work_J", jnum(en.final_advection_work_J)},
                  {"final_projection_loss_J", jnum(en.final_projection_loss_J)},
@@ -380,12 +379,12 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   const auto& en = rep.energy;
   md << "\n## 8. Energy budget: " << bold(en.verdict) << "\n\n"
      << "E = fluid kinetic (whole box, the wall included) + elastic energy; W_act = int activation power dt; D = "
-        "-int viscous power dt; residual = E - E(0) - W_act + D (the scheme's numerical dissipation, <= 0). "
-        "Pass: max abs(residual) <= "
-     << num(100 * en.tolerance, "%.0f")
-     << "% of max W_act, and where the run writes the advection power and the projections' loss, the "
-        "budget with them, max abs(residual - A + P) <= "
-     << num(100 * en.closure_tolerance) << "% of max W_act.\n\n"
+        "-int viscous power dt; residual = E - E(0) - W_act + D, which is the scheme's numerical dissipation: A = "
+        "int advection power dt (the limited upwind advection's, <= 0) and P = the energy the projections removed. "
+        "Pass: the budget with them closes, max abs(residual - A + P) <= "
+     << num(100 * en.closure_tolerance)
+     << "% of max W_act (not judged for a run without those columns). The numerical dissipation itself is "
+        "reported, not judged: it shrinks with h (see the convergence study).\n\n"
      << "| quantity | value |\n|---|---|\n"
      << "| E(0) [J] | " << num(en.initial_energy_J) << " |\n"
      << "| E(end) [J] | " << num(en.final_energy_J) << " |\n"

@@ -611,7 +611,7 @@ TEST(PeristalsisReport, EnergyBudgetClosesAndDoubledActivationFails) {
   EXPECT_EQ(halved.verdict, Verdict::Fail);
 
   // Numerical dissipation that the advection power does not account for (10% of W_act more
-  // lost than the scheme reports): within the 40% of the plain budget, but the closure fails.
+  // lost than the scheme reports): the closure fails.
   PeristalsisRun run = read_peristalsis_run(write_run("energy_unaccounted", {}));
   for (std::size_t r = 0; r < run.t_s.size(); ++r) run.advection_power_W[r] = 0;
   const auto& unaccounted = compute_peristalsis_report(run, setup()).energy;
@@ -619,13 +619,14 @@ TEST(PeristalsisReport, EnergyBudgetClosesAndDoubledActivationFails) {
   EXPECT_NEAR(unaccounted.max_abs_closed_residual_relative, 0.1, 1e-5);
   EXPECT_EQ(unaccounted.verdict, Verdict::Fail) << unaccounted.reason;
 
-  // A run from before the advection power was written: the plain budget only, and it says so.
+  // A run from before the advection power was written: the budget cannot be closed, so it is
+  // not judged (its residual mixes numerical dissipation with any real error), and it says so.
   run.advection_power_W.clear();
   run.projection_energy_loss_J.clear();
   const auto& plain = compute_peristalsis_report(run, setup()).energy;
   EXPECT_FALSE(plain.has_closure_terms);
-  EXPECT_EQ(plain.verdict, Verdict::Pass) << plain.reason;
-  EXPECT_NE(plain.reason.find("the budget's closure not checked"), std::string::npos) << plain.reason;
+  EXPECT_EQ(plain.verdict, Verdict::NotJudged) << plain.reason;
+  EXPECT_NE(plain.reason.find("the budget cannot be closed"), std::string::npos) << plain.reason;
 }
 
 TEST(PeristalsisReport, PhysicalChecksAndInvertedElement) {
