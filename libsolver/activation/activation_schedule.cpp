@@ -39,6 +39,11 @@ void check_plane(const PlaneActivation& p) {
   }
 }
 
+// The knot interval [T[k], T[k+1]) holding t, for T.front() < t < T.back().
+std::size_t ramp_segment(const std::vector<double>& T, double t) {
+  return static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+}
+
 }  // namespace
 
 double GaussianWidth::effective_sigma() const {
@@ -179,7 +184,7 @@ double ActivationSchedule::rest_length(int plane, double t) const {
   const auto& T = p->times;
   if (t <= T.front()) return p->lambda.front();
   if (t >= T.back()) return p->lambda.back();
-  const std::size_t k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+  const std::size_t k = ramp_segment(T, t);
   const double w = (t - T[k]) / (T[k + 1] - T[k]);
   return (1 - w) * p->lambda[k] + w * p->lambda[k + 1];
 }
@@ -204,7 +209,7 @@ double ActivationSchedule::rest_length_rate(int plane, double t) const {
     case ActivationLaw::Ramp: {
       const auto& T = p->times;
       if (t <= T.front() || t >= T.back()) return 0;
-      const std::size_t k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+      const std::size_t k = ramp_segment(T, t);
       return (p->lambda[k + 1] - p->lambda[k]) / (T[k + 1] - T[k]);
     }
   }

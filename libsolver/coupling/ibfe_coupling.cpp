@@ -102,21 +102,7 @@ IBFEStepReport IBFECoupling::move(double dt, const FaceField& average) {
 }
 
 double IBFECoupling::fluid_force_power(const FaceField& average) const {
-  const Grid& g = fluid_.grid();
-  double power = 0;
-  for (int c = 0; c < 3; ++c) {
-    const FaceBox& b = fluid_.unknown_faces()[static_cast<std::size_t>(c)];
-    const Field& f = force_.c[static_cast<std::size_t>(c)];
-    const Field& u = average.c[static_cast<std::size_t>(c)];
-#pragma omp parallel for schedule(static) reduction(+ : power) if (g.threaded())
-    for (int k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int j = b.lo[1]; j < b.hi[1]; ++j)
-        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
-          const std::ptrdiff_t at = g.index(i, j, k);
-          power += f[at] * u[at];
-        }
-  }
-  return power * g.cell_volume();
+  return fluid_.face_inner_product(force_, average) * fluid_.grid().cell_volume();
 }
 
 IBFEStepReport IBFECoupling::step(double dt) {

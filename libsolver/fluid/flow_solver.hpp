@@ -133,6 +133,9 @@ class FlowSolver {
   void reinitialise_level_set();
 
   Diagnostics diagnostics() const;
+  /// sum over the unknown faces of a . b (no volume factor): with h^3, the power of a force
+  /// density a on a velocity b.
+  double face_inner_product(const FaceField& a, const FaceField& b) const;
   const PhaseTimes& times() const { return times_; }
 
   /// Cell-centred material fields for output.
@@ -145,8 +148,6 @@ class FlowSolver {
   void check_state(const char* where) const;
   double max_divergence(const FaceField& u) const;
   double viscous_power() const;
-  /// sum over the unknown faces of a . b (no volume factor).
-  double face_inner_product(const FaceField& a, const FaceField& b) const;
   /// sum over component c's unknown faces of w u^2 (no volume factor).
   double face_weighted_square(const Field& u, const Field& w, int c) const;
   /// body_force_ = sum of the sources at time t with face density rho.
