@@ -33,8 +33,8 @@ StudyRun study_run(const std::string& label, const PeristalsisReport& report, lo
   r.dir = report.dir;
   r.h_m = report.h_m;
   r.cells = cells;
-  r.steps = report.cost.steps;
-  r.wall_s = report.cost.wall_s;
+  r.steps = report.cost.total_steps;
+  r.wall_per_step_s = report.cost.wall_per_step_s;
   r.overall = to_string(report.overall());
   r.pylorus_resolved = report.pylorus.resolved;
   auto add = [&](std::string key, std::string text, double v) {
@@ -107,10 +107,11 @@ void write_convergence_study(const std::vector<StudyRun>& grids, const std::vect
   auto run_json = [](const StudyRun& r) {
     nlohmann::json v = nlohmann::json::object();
     for (const StudyValue& s : r.values) v[s.key] = std::isfinite(s.value) ? nlohmann::json(s.value) : nlohmann::json();
-    return nlohmann::json{
-        {"label", r.label}, {"dir", r.dir},       {"h_m", r.h_m},         {"cells", r.cells},
-        {"steps", r.steps}, {"wall_s", r.wall_s}, {"overall", r.overall}, {"pylorus_resolved", r.pylorus_resolved},
-        {"values", v}};
+    return nlohmann::json{{"label", r.label},     {"dir", r.dir},
+                          {"h_m", r.h_m},         {"cells", r.cells},
+                          {"steps", r.steps},     {"wall_per_step_s", r.wall_per_step_s},
+                          {"overall", r.overall}, {"pylorus_resolved", r.pylorus_resolved},
+                          {"values", v}};
   };
   for (const StudyRun& r : grids) j["grids"].push_back(run_json(r));
   for (const StudyRun& r : margins) j["margins"].push_back(run_json(r));
@@ -158,8 +159,8 @@ void write_convergence_study(const std::vector<StudyRun>& grids, const std::vect
     }
     o << "| fluid cells |";
     for (const StudyRun& r : grids) o << ' ' << r.cells << " |";
-    o << "\n| steps, wall time [s] |";
-    for (const StudyRun& r : grids) o << ' ' << r.steps << ", " << number(r.wall_s) << " |";
+    o << "\n| steps; wall time per step [s] |";
+    for (const StudyRun& r : grids) o << ' ' << r.steps << "; " << number(r.wall_per_step_s) << " |";
     o << "\n| pylorus resolved (4h < its diameter) |";
     for (const StudyRun& r : grids) o << ' ' << (r.pylorus_resolved ? "yes" : "no") << " |";
     o << "\n| report verdict |";

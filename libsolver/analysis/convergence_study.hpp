@@ -30,9 +30,9 @@ struct StudyRun {
   std::string label;  ///< e.g. "demo" or "6 cells"
   std::string dir;
   double h_m = 0;
-  long cells = 0, steps = 0;
-  double wall_s = 0;
-  std::string overall;  ///< the report's verdict
+  long cells = 0, steps = 0;   ///< fluid cells; steps of the whole run
+  double wall_per_step_s = 0;  ///< stepping wall time per step, as the report measured it [s]
+  std::string overall;         ///< the report's verdict
   bool pylorus_resolved = false;
   std::vector<StudyValue> values;  ///< the same keys, in the same order, for every run
 };

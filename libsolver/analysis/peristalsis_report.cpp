@@ -668,6 +668,7 @@ PeristalsisReport compute_peristalsis_report(const PeristalsisRun& run, const Re
   CostReport& cost = rep.cost;
   cost.summary = run.summary;
   cost.from_run_summary = run.summary.has_value();
+  cost.total_steps = static_cast<long>(run.step.back());
   if (run.summary) {
     cost.steps = run.summary->steps;
     cost.wall_s = run.summary->wall_s;

@@ -300,7 +300,8 @@ struct PhysicalObservation {
 
 struct CostReport {
   bool from_run_summary = false;            ///< else from diagnostics.csv's wall_s
-  long steps = 0;                           ///< time steps taken
+  long total_steps = 0;                     ///< the last row's step: the whole run, resumed segments included
+  long steps = 0;                           ///< steps of the timed segment (a resumed run's last segment)
   double wall_s = 0;                        ///< wall time of the run (so far) [s]
   double wall_per_step_s = 0;               ///< stepping wall time per step (setup excluded) [s]
   std::optional<RunSummaryRecord> summary;  ///< the rest of run_summary.json, when present

@@ -198,6 +198,7 @@ nlohmann::json summary_json(const PeristalsisReport& rep) {
                    {"final_total_energy_J", jnum(ph.final_total_energy_J)}});
 
   json cost = {{"source", rep.cost.from_run_summary ? "run_summary.json" : "diagnostics.csv"},
+               {"total_steps", rep.cost.total_steps},
                {"steps", rep.cost.steps},
                {"wall_s", rep.cost.wall_s},
                {"wall_per_step_s", rep.cost.wall_per_step_s}};
@@ -416,7 +417,9 @@ std::string summary_markdown(const PeristalsisReport& rep) {
   const auto& c = rep.cost;
   md << "\n## Cost\n\nFrom " << (c.from_run_summary ? "run_summary.json" : "diagnostics.csv (run unfinished)")
      << ".\n\n| quantity | value |\n|---|---|\n"
-     << "| steps | " << c.steps << " |\n| wall time [s] | " << num(c.wall_s) << " |\n"
+     << "| steps (whole run) | " << c.total_steps << " |\n"
+     << "| steps timed (a resumed run: its last segment) | " << c.steps << " |\n| wall time of those [s] | "
+     << num(c.wall_s) << " |\n"
      << "| wall time per step, setup excluded [s] | " << num(c.wall_per_step_s) << " |\n";
   if (const auto& s = c.summary) {
     const double stepping = s->wall_s - s->setup_s;
