@@ -8,6 +8,7 @@ packages=(
   libcgal-dev libgmsh-dev libeigen3-dev libassimp-dev nlohmann-json3-dev
   libvtk9-dev libcli11-dev libgtest-dev libhypre-dev libopenmpi-dev
   gnuplot-nox time
+  xvfb ffmpeg
 )
 
 missing=()

@@ -12,6 +12,10 @@
 #                case.json has not changed since
 #   5. report    summary.md/json (the paper's observations, the cost), plots and the six
 #                Figure 7 stages as PNGs (gnuplot, no display needed)
+#   6. render    3D pictures and movies (gisim render, offscreen on a private Xvfb): the wall
+#                coloured by lambda whole and cut open on the mid-plane, the mid-plane speed with
+#                the wall's section (data/views/peristalsis.json), stills at four times, every
+#                frame into an MP4 and a GIF per view, a ParaView state (.pvsm) per view
 # Presets: smoke (8 mm mesh, h = 7 mm; the test suite), demo (6 mm mesh, h = 5 mm; the default
 # pipeline), standard (3 mm mesh, h = 2.5 mm), paper (2 mm mesh, h = 1.5 mm: our choice, the
 # paper does not state its grid spacing).
@@ -93,9 +97,16 @@ $(PERI_PICTURES)/stage_1_pylorus_closed.png: $(PERI_SIM)/run_summary.json $(REPO
 	sh $(REPO)/pipelines/peristalsis_frames.sh $(PERI_SIM) $(PERI_PICTURES)
 	sh $(REPO)/pipelines/peristalsis_wall.sh $(BIN)/gisim $(PERI_SIM) $(PERI_PICTURES) 1.5 2.25 3.0
 
+PERI_VIEWS  := $(DATA)/views/peristalsis.json
+PERI_RENDER := $(PERI_PICTURES)/3d
+$(PERI_RENDER)/render.json: $(PERI_SIM)/run_summary.json $(PERI_VIEWS) | $(BIN)/gisim
+	$(TIMEIT) $(BIN)/gisim render $(PERI_SIM) --views $(PERI_VIEWS) --out $(PERI_RENDER) --times 0.5,1.5,2.25,3.0 \
+	  --movie --quiet
+
 .PHONY: peristalsis
-peristalsis: $(PERI_DIR)/summary.md $(PERI_PICTURES)/stage_1_pylorus_closed.png
-	@echo "peristalsis ($(PERI_VARIANT)): open $(PERI_SIM)/run.pvd in ParaView; summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/"
+peristalsis: $(PERI_DIR)/summary.md $(PERI_PICTURES)/stage_1_pylorus_closed.png $(PERI_RENDER)/render.json
+	@echo "peristalsis ($(PERI_VARIANT)): open $(PERI_SIM)/run.pvd in ParaView (or $(PERI_RENDER)/wall.pvsm as a state);" \
+	  "summary $(PERI_DIR)/summary.md; pictures $(PERI_PICTURES)/, 3D pictures and movies $(PERI_RENDER)/"
 
 PIPELINE_TARGETS += peristalsis
 

@@ -1,5 +1,6 @@
 # Flow core (gisim).
-#   make -C pipelines fluid-example   the two-fluid example (heavy bolus drop) into $(RESULTS)/fluid/bolus_drop
+#   make -C pipelines fluid-example   the two-fluid example (heavy bolus drop) into $(RESULTS)/fluid/bolus_drop,
+#                                     its 3D pictures and movies (gisim render) into .../bolus_drop/render
 #   make -C pipelines bench-fluid     throughput of a 3D two-phase problem (density ratio 1000)
 # bench-fluid runs data/cases/bench_fluid_{64,128}.json (water drop and wavy water layer in
 # air; 30 and 10 steps, fields written at the first and last step) on 1 and 2 threads and prints, per run, wall time,
@@ -16,11 +17,17 @@ FLUID_BENCH := $(RESULTS)/bench/fluid
 $(FLUID_OUT)/bolus_drop/diagnostics.csv: $(DATA)/cases/bolus_drop.json $(BIN)/gisim
 	$(BIN)/gisim run $< --out $(FLUID_OUT)/bolus_drop
 
+# The default views of a run without a structure: the interface coloured by speed, the density
+# on the mid-plane; stills at the start, the middle and the end, every frame into MP4 and GIF.
+$(FLUID_OUT)/bolus_drop/render/render.json: $(FLUID_OUT)/bolus_drop/diagnostics.csv | $(BIN)/gisim
+	$(TIMEIT) $(BIN)/gisim render $(FLUID_OUT)/bolus_drop --out $(FLUID_OUT)/bolus_drop/render --times 0,0.1,0.2 \
+	  --movie --quiet
+
 .PHONY: fluid-example bench-fluid
-fluid-example: $(FLUID_OUT)/bolus_drop/diagnostics.csv
+fluid-example: $(FLUID_OUT)/bolus_drop/render/render.json
 
 # The default pipeline shows the flow core at work on the two-fluid example.
-PIPELINE_TARGETS += $(FLUID_OUT)/bolus_drop/diagnostics.csv
+PIPELINE_TARGETS += $(FLUID_OUT)/bolus_drop/render/render.json
 
 bench-fluid: $(BIN)/gisim
 	@for n in 64 128; do for t in 1 2; do \

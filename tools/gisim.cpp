@@ -5,7 +5,8 @@
 //   gisim report RUN_DIR [--out DIR] [--no-static-reference]
 //   gisim convergence --grid LABEL=RUN_DIR... [--margin LABEL=RUN_DIR...] --out DIR
 //   gisim schedule SCHEDULE.json [--from 0 --to 4 --step 0.005]
-//   gisim wall-view RUN_DIR --time T --out FILE.dat [--field lambda|J|fiber_stretch]
+//   gisim wall-view RUN_DIR --time T --out FILE.dat [--field lambda|J|fiber_stretch|speed]
+//   gisim render RUN_DIR [--out DIR] [--views FILE] [--times T,...] [--movie] [--fps F] [--gif-width PX] [--quiet]
 //
 // Exit codes: 0 done, 1 bad input (a bad path, an unusable or torn checkpoint set, an output
 // folder another run holds), 2 the run failed (blow-up, a pressure solve far above its
@@ -16,6 +17,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +29,8 @@
 #include "libsolver/case/case.hpp"
 #include "libsolver/io/schedule_table.hpp"
 #include "libsolver/io/wall_view.hpp"
+#include "libsolver/render/headless_display.hpp"
+#include "libsolver/render/run_render.hpp"
 #include "libsolver/run/simulation.hpp"
 
 namespace {
@@ -127,7 +131,29 @@ int gisim_main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   wall->add_option("--time", wall_time, "time [s]; the nearest frame is used")->required();
   wall->add_option("--out", wall_out, "output file (.dat: x y z value per corner, [m])")->required();
-  wall->add_option("--field", wall_field, "cell value per triangle: lambda, J or fiber_stretch")->capture_default_str();
+  wall->add_option("--field", wall_field, "value per triangle: lambda, J, fiber_stretch (cell) or speed (nodes' mean)")
+      ->capture_default_str();
+  gisim::solver::render::RenderOptions pictures;
+  std::string views_path;
+  bool render_quiet = false;
+  CLI::App* render = app.add_subcommand(
+      "render", "draw a run's wall, interface and fluid slices in 3D, offscreen (PNG stills, frames, MP4 and GIF)");
+  render->add_option("run", pictures.run_dir, "run folder (its .pvd series)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  render->add_option("--out", pictures.out_dir, "output folder (default: RUN_DIR/render)");
+  render->add_option("--views", views_path, "views file (JSON; default: the views for what the run holds)")
+      ->check(CLI::ExistingFile);
+  render->add_option("--times", pictures.times, "stills at the frames nearest these times [s], comma-separated")
+      ->delimiter(',');
+  render->add_flag("--movie", pictures.movie, "draw every frame and encode <view>.mp4 and <view>.gif (ffmpeg)");
+  render->add_option("--fps", pictures.fps, "movie frames per second")
+      ->check(CLI::Range(0.1, 120.0))
+      ->capture_default_str();
+  render->add_option("--gif-width", pictures.gif_width, "GIF width [pixels]")
+      ->check(CLI::Range(64, 4096))
+      ->capture_default_str();
+  render->add_flag("--quiet", render_quiet, "no progress or start-up echo on stderr");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -193,6 +219,42 @@ int gisim_main(int argc, char** argv) {
     std::printf("gisim wall-view: %s: %s at t = %.6g s, %zu triangles, %s %.4g..%.4g\n", wall_out.c_str(),
                 frame.path.c_str(), view.time, view.faces.size(), wall_field.c_str(),
                 view.value.size() ? view.value.minCoeff() : 0.0, view.value.size() ? view.value.maxCoeff() : 0.0);
+    return 0;
+  }
+
+  if (render->parsed()) {
+    // 1. The views, checked before anything is drawn.
+    if (!views_path.empty()) pictures.views = gisim::solver::render::read_view_file(views_path);
+    for (double t : pictures.times)
+      if (!std::isfinite(t)) throw gisim::core::InputError("option '--times': every time must be a finite number [s]");
+    if (pictures.out_dir.empty()) pictures.out_dir = (std::filesystem::path(pictures.run_dir) / "render").string();
+    if (!render_quiet) {
+      std::string times;
+      for (double t : pictures.times) times += (times.empty() ? "" : ",") + std::to_string(t);
+      std::fprintf(stderr, "[gisim render] run %s  out %s  views %s  times %s  movie %s (%.3g fps, GIF %d px)\n",
+                   pictures.run_dir.c_str(), pictures.out_dir.c_str(),
+                   views_path.empty() ? "(defaults for the run)" : views_path.c_str(),
+                   times.empty() ? "(every frame)" : times.c_str(), pictures.movie ? "yes" : "no", pictures.fps,
+                   pictures.gif_width);
+    }
+    // 2. A display: $DISPLAY, or a private Xvfb for as long as the rendering takes.
+    const gisim::solver::render::HeadlessDisplay display;
+    if (!render_quiet && display.started_xvfb())
+      std::fprintf(stderr, "[gisim render] no $DISPLAY: drawing on a private Xvfb %s\n", display.display().c_str());
+    // 3. Draw, encode, write the ParaView states.
+    gisim::core::Progress progress("gisim render", 0, render_quiet);
+    const gisim::solver::render::RenderResult result = gisim::solver::render::render_run(pictures, progress);
+    // 4. Report what was made and what it cost.
+    for (const auto& v : result.views) {
+      for (const std::string& still : v.stills) std::printf("%s\n", still.c_str());
+      if (!v.mp4.empty()) std::printf("%s\n%s\n", v.mp4.c_str(), v.gif.c_str());
+      std::printf("%s\n", v.paraview_state.c_str());
+    }
+    std::fprintf(stderr,
+                 "[gisim render] %d pictures in %.1f s (read %.1f s, draw %.1f s: %.3f s per picture), movies %.1f s; "
+                 "%s\n",
+                 result.pictures, result.read_seconds + result.draw_seconds + result.movie_seconds, result.read_seconds,
+                 result.draw_seconds, result.seconds_per_picture, result.movie_seconds, result.summary_path.c_str());
     return 0;
   }
 

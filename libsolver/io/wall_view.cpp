@@ -1,11 +1,14 @@
 #include "libsolver/io/wall_view.hpp"
 
+#include "libsolver/io/vtk_xml_check.hpp"
+
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLDataElement.h>
@@ -34,8 +37,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr long long kMaxCount = 100'000'000;
-
 [[noreturn]] void refuse(const std::string& path, const std::string& what) {
   throw core::InputError(path + ": " + what);
 }
@@ -55,82 +56,11 @@ bool parse_finite(const std::string& s, double& v) {
   return end == s.c_str() + s.size() && errno == 0 && std::isfinite(v);
 }
 
-// VTK reports a bad file through its error macro, which prints several lines on stderr unless
-// the object has an observer: the observer keeps the first message's text for one error line.
-class VtkErrorText : public vtkCommand {
- public:
-  static VtkErrorText* New() { return new VtkErrorText; }
-  void Execute(vtkObject*, unsigned long, void* data) override {
-    if (!text.empty() || data == nullptr) return;
-    std::string t = static_cast<const char*>(data);
-    // "ERROR: In FILE, line N\nClass (0x...): message\n\n": keep the message.
-    const std::size_t colon = t.find("): ");
-    if (colon != std::string::npos) t = t.substr(colon + 3);
-    std::replace(t.begin(), t.end(), '\n', ' ');
-    while (!t.empty() && t.back() == ' ') t.pop_back();
-    text = t.empty() ? "VTK reported an error" : t;
-  }
-  std::string text;
-};
-
-// VTK 9.1's XML reader crashes instead of failing on a piece without a PointData element, on
-// two arrays of one name in a data element and on an array type it does not know (see
-// libgeom/io/vtu_io.cpp). A structure frame's schema is fixed, so it is checked by a whitelist:
-// one Piece with PointData, numeric arrays only, names unique per element.
-void check_frame_schema(vtkXMLDataElement* root, const std::string& path) {
-  if (root->GetName() == nullptr || std::string(root->GetName()) != "VTKFile" ||
-      root->GetAttribute("type") == nullptr || std::string(root->GetAttribute("type")) != "UnstructuredGrid")
-    refuse(path, "not a VTK XML unstructured grid (VTKFile type=\"UnstructuredGrid\")");
-  vtkXMLDataElement* grid = root->FindNestedElementWithName("UnstructuredGrid");
-  if (grid == nullptr) refuse(path, "no UnstructuredGrid element");
-  int pieces = 0;
-  for (int i = 0; i < grid->GetNumberOfNestedElements(); ++i)
-    pieces += std::string(grid->GetNestedElement(i)->GetName()) == "Piece";
-  if (pieces != 1) refuse(path, std::to_string(pieces) + " pieces; a structure frame has 1");
-  vtkXMLDataElement* piece = grid->FindNestedElementWithName("Piece");
-  if (piece->FindNestedElementWithName("PointData") == nullptr ||
-      piece->FindNestedElementWithName("CellData") == nullptr)
-    refuse(path, "the piece needs PointData and CellData elements");
-  for (const char* count : {"NumberOfPoints", "NumberOfCells"}) {
-    const char* v = piece->GetAttribute(count);
-    char* end = nullptr;
-    const long long n = v ? std::strtoll(v, &end, 10) : 0;
-    if (v == nullptr || end == v || *end != '\0' || n < 1 || n > kMaxCount)
-      refuse(path,
-             std::string("Piece ") + count + " = " + (v ? v : "(none)") + ": allowed 1.." + std::to_string(kMaxCount));
-  }
-  static const std::set<std::string> numeric = {"Int8",  "UInt8",  "Int16",  "UInt16",  "Int32",
-                                                "Int64", "UInt32", "UInt64", "Float32", "Float64"};
-  std::vector<vtkXMLDataElement*> todo{root};
-  while (!todo.empty()) {
-    vtkXMLDataElement* e = todo.back();
-    todo.pop_back();
-    std::set<std::string> names;
-    for (int i = 0; i < e->GetNumberOfNestedElements(); ++i) {
-      vtkXMLDataElement* a = e->GetNestedElement(i);
-      const std::string kind = a->GetName() ? a->GetName() : "";
-      if (kind == "DataArray" || kind == "Array") {
-        const char* type = a->GetAttribute("type");
-        if (type == nullptr || !numeric.count(type))
-          refuse(path, kind + " of type '" + (type ? type : "(none)") + "'; allowed Int8..UInt64, Float32, Float64");
-        const char* name = a->GetAttribute("Name");
-        if (name != nullptr && !names.insert(name).second)
-          refuse(path,
-                 "two arrays named '" + std::string(name) + "' in one " + (e->GetName() ? e->GetName() : "element"));
-      }
-      todo.push_back(a);
-    }
-  }
-}
-
 }  // namespace
 
-StructureFrameFile nearest_structure_frame(const std::string& run_dir, double time) {
-  const std::string pvd = (fs::path(run_dir) / "structure.pvd").string();
-  if (!std::isfinite(time)) throw core::InputError("option '--time' = " + num(time) + ": a finite time [s]");
+std::vector<StructureFrameFile> read_series_index(const std::string& pvd, const std::string& what) {
   std::error_code ec;
-  if (!fs::is_regular_file(pvd, ec))
-    refuse(pvd, "cannot read the file (a run writes it with its first structure frame)");
+  if (!fs::is_regular_file(pvd, ec)) refuse(pvd, "cannot read the file (a run writes it with its first " + what + ")");
   std::string text;
   {
     std::ifstream in(pvd, std::ios::binary);
@@ -151,8 +81,8 @@ StructureFrameFile nearest_structure_frame(const std::string& run_dir, double ti
     }
     return false;
   };
-  StructureFrameFile best;
-  bool found = false;
+  const fs::path folder = fs::path(pvd).parent_path();
+  std::vector<StructureFrameFile> frames;
   long line = 1;
   std::size_t counted = 0;
   for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
@@ -168,43 +98,31 @@ StructureFrameFile nearest_structure_frame(const std::string& run_dir, double ti
     if (!parse_finite(time_text, t)) refuse(pvd, where + ": timestep \"" + time_text + "\" is not a finite number");
     if (file.empty() || file == "." || file == ".." || fs::path(file).filename().string() != file)
       refuse(pvd, where + ": file \"" + file + "\" is not a file name in the run folder");
-    if (!found || std::abs(t - time) < std::abs(best.time - time)) best = {t, (fs::path(run_dir) / file).string()};
-    found = true;
+    frames.push_back({t, (folder / file).string()});
   }
-  if (!found) refuse(pvd, "lists no structure frame");
+  if (frames.empty()) refuse(pvd, "lists no " + what);
+  return frames;
+}
+
+StructureFrameFile nearest_structure_frame(const std::string& run_dir, double time) {
+  if (!std::isfinite(time)) throw core::InputError("option '--time' = " + num(time) + ": a finite time [s]");
+  const auto frames = read_series_index((fs::path(run_dir) / "structure.pvd").string(), "structure frame");
+  StructureFrameFile best = frames.front();
+  for (const StructureFrameFile& f : frames)
+    if (std::abs(f.time - time) < std::abs(best.time - time)) best = f;
   return best;
 }
 
 const std::vector<std::string>& wall_view_fields() {
-  static const std::vector<std::string> fields = {"lambda", "J", "fiber_stretch"};
+  static const std::vector<std::string> fields = {"lambda", "J", "fiber_stretch", "speed"};
   return fields;
 }
 
 WallView read_wall_view(const std::string& path, const std::string& field) {
   const auto& allowed = wall_view_fields();
   if (std::find(allowed.begin(), allowed.end(), field) == allowed.end())
-    throw core::InputError("option '--field' = " + field + ": allowed lambda, J, fiber_stretch");
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) refuse(path, "file does not exist or is not a regular file");
-  std::string content;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) refuse(path, "cannot read the file");
-    content = text.str();
-  }
-  {
-    vtkNew<vtkXMLDataParser> parser;
-    vtkNew<VtkErrorText> errors;
-    parser->AddObserver(vtkCommand::ErrorEvent, errors);
-    parser->AddObserver(vtkCommand::WarningEvent, errors);
-    std::istringstream stream(content);
-    parser->SetStream(&stream);
-    if (!parser->Parse() || parser->GetRootElement() == nullptr)
-      refuse(path, "not a valid VTK XML file" + (errors->text.empty() ? std::string() : " (" + errors->text + ")"));
-    check_frame_schema(parser->GetRootElement(), path);
-  }
+    throw core::InputError("option '--field' = " + field + ": allowed lambda, J, fiber_stretch, speed");
+  const std::string content = read_checked_vtk_xml(path, "UnstructuredGrid", {"NumberOfPoints", "NumberOfCells"}, 1);
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   vtkNew<VtkErrorText> errors;
   reader->AddObserver(vtkCommand::ErrorEvent, errors);
@@ -253,6 +171,34 @@ WallView read_wall_view(const std::string& path, const std::string& field) {
       tets(e, k) = int(ids[k]);
     }
   }
+  try {
+    view.faces = boundary_faces(view.points, tets);
+  } catch (const std::runtime_error& e) {
+    refuse(path, e.what());
+  }
+  view.value.resize(Eigen::Index(view.faces.size()));
+  if (field == "speed") {
+    // A face's speed is the mean of its three nodes' |velocity|: the structure's velocity lives
+    // on the nodes.
+    vtkDataArray* velocity = grid->GetPointData()->GetArray("velocity");
+    if (velocity == nullptr) refuse(path, "no point array 'velocity'");
+    if (velocity->GetNumberOfComponents() != 3 || velocity->GetNumberOfTuples() != n)
+      refuse(path, "point array 'velocity' has " + std::to_string(velocity->GetNumberOfTuples()) + " x " +
+                       std::to_string(velocity->GetNumberOfComponents()) + " values; allowed " + std::to_string(n) +
+                       " x 3 (one vector per point)");
+    Eigen::VectorXd speed(n);
+    for (vtkIdType i = 0; i < n; ++i) {
+      double v[3];
+      velocity->GetTuple(i, v);
+      speed(i) = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      if (!std::isfinite(speed(i))) refuse(path, "point array 'velocity' [" + std::to_string(i) + "] is not finite");
+    }
+    for (std::size_t f = 0; f < view.faces.size(); ++f) {
+      const auto& v = view.faces[f].nodes;
+      view.value(Eigen::Index(f)) = (speed(v[0]) + speed(v[1]) + speed(v[2])) / 3;
+    }
+    return view;
+  }
   vtkDataArray* values = grid->GetCellData()->GetArray(field.c_str());
   if (values == nullptr) refuse(path, "no cell array '" + field + "'");
   if (values->GetNumberOfComponents() != 1 || values->GetNumberOfTuples() != m)
@@ -263,12 +209,6 @@ WallView read_wall_view(const std::string& path, const std::string& field) {
     if (!std::isfinite(values->GetComponent(e, 0)))
       refuse(path, "cell array '" + field + "' [" + std::to_string(e) + "] = " + num(values->GetComponent(e, 0)) +
                        ": a finite number");
-  try {
-    view.faces = boundary_faces(view.points, tets);
-  } catch (const std::runtime_error& e) {
-    refuse(path, e.what());
-  }
-  view.value.resize(Eigen::Index(view.faces.size()));
   for (std::size_t f = 0; f < view.faces.size(); ++f)
     view.value(Eigen::Index(f)) = values->GetComponent(view.faces[f].tet, 0);
   return view;

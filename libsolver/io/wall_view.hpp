@@ -16,6 +16,12 @@ struct StructureFrameFile {
   std::string path;  ///< the frame's .vtu
 };
 
+/// The entries of a .pvd time series (`what` names an entry in messages: "structure frame"),
+/// in file order, each file resolved against the .pvd's folder. Throws core::InputError
+/// "PATH: ..." when the .pvd cannot be read or lists no entry, or an entry has a time that is
+/// not a finite number or a file that is not a plain name in the .pvd's folder.
+std::vector<StructureFrameFile> read_series_index(const std::string& pvd, const std::string& what);
+
 /// The entry of RUN_DIR/structure.pvd nearest `time` [s] (the earlier one on a tie). Throws
 /// core::InputError "PATH: ..." when the .pvd cannot be read or lists no frame, or an entry has
 /// a time that is not a finite number or a file that is not a plain name in RUN_DIR.
@@ -26,17 +32,17 @@ const std::vector<std::string>& wall_view_fields();
 
 struct WallView {
   double time = 0;                   ///< the frame's TimeValue [s]
-  std::string field;                 ///< the cell array shown
+  std::string field;                 ///< the field shown
   geom::Points3 points;              ///< N x 3 deformed positions [m]
   std::vector<StructureFace> faces;  ///< boundary faces of the tets, outward, each with its tet
-  Eigen::VectorXd value;             ///< per face, `field` of its tet
+  Eigen::VectorXd value;             ///< per face, `field` of its tet (speed: its nodes' mean)
 };
 
 /// Reads a structure frame as untrusted input: a VTK XML unstructured grid of one piece,
 /// 1..10^8 points and cells, finite coordinates, linear tets with node ids in range, a
 /// finite TimeValue and a finite scalar cell array `field` (one of wall_view_fields()) of one
-/// value per cell. Throws core::InputError "PATH: what is wrong" (one line) otherwise; VTK's
-/// own error messages come back in it instead of on stderr.
+/// value per cell, or for "speed" a finite point array "velocity" of one vector per point. Throws core::InputError
+/// "PATH: what is wrong" (one line) otherwise; VTK's own error messages come back in it instead of on stderr.
 WallView read_wall_view(const std::string& vtu_path, const std::string& field);
 
 /// Writes `view` for gnuplot: '#' comment lines (source, "# time_s T", field, triangle

@@ -32,3 +32,17 @@ target_compile_definitions(test_solver_peristalsis_smoke PRIVATE
   GISIM_PERISTALSIS_SMOKE="${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke")
 gtest_discover_tests(test_solver_peristalsis_smoke DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS solver FIXTURES_REQUIRED peristalsis_smoke)
+
+# Offscreen 3D pictures (render/): drawn on a private Xvfb when there is no display.
+add_executable(test_solver_render render/test_render.cpp)
+target_link_libraries(test_solver_render PRIVATE gisim_solver GTest::gtest_main ${VTK_LIBRARIES})
+find_package(VTK 9 REQUIRED COMPONENTS FiltersSources)
+target_link_libraries(test_solver_render PRIVATE VTK::FiltersSources)
+target_compile_definitions(test_solver_render PRIVATE GISIM_DATA_DIR="${GISIM_DATA_DIR}")
+gtest_discover_tests(test_solver_render DISCOVERY_TIMEOUT 60 PROPERTIES LABELS solver ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The ParaView state files written beside the pictures, parsed back as XML (no ParaView needed).
+add_executable(test_solver_paraview_state render/test_paraview_state.cpp)
+find_package(VTK 9 REQUIRED COMPONENTS IOXMLParser)
+target_link_libraries(test_solver_paraview_state PRIVATE gisim_solver GTest::gtest_main VTK::IOXMLParser VTK::CommonCore)
+gtest_discover_tests(test_solver_paraview_state DISCOVERY_TIMEOUT 60 PROPERTIES LABELS solver)
