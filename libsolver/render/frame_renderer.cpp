@@ -1,5 +1,7 @@
 #include "libsolver/render/frame_renderer.hpp"
 
+#include "libsolver/render/colour_maps.hpp"
+
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
@@ -65,33 +67,6 @@ Ticks round_ticks(double lo, double hi) {
 ColourRange round_range(const ColourRange& r) {
   const Ticks t = round_ticks(r.lo, r.hi);
   return {t.lo, t.lo + t.intervals * t.step};
-}
-
-struct ColourStop {
-  double at;  ///< 0..1 along the range
-  std::array<double, 3> rgb;
-};
-
-std::array<double, 3> hex(unsigned v) {
-  return {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0};
-}
-
-// Per field a map that reads on white paper and in grey print: lambda as in the gnuplot wall
-// pictures (contracted dark red, relaxed pale blue), ratios diverging about 1, speeds and
-// densities sequential from pale to dark.
-std::vector<ColourStop> colour_map(const std::string& layer, const std::string& field) {
-  if (field == "lambda")
-    return {
-        {0.0, hex(0x67001f)}, {0.3, hex(0xb2182b)}, {0.6, hex(0xef8a62)}, {0.84, hex(0xfddbc7)}, {1.0, hex(0xd1e5f0)}};
-  if (field == "J" || field == "fiber_stretch" || field == "pressure" || field == "level_set")
-    return {
-        {0.0, hex(0x2166ac)}, {0.25, hex(0x67a9cf)}, {0.5, hex(0xf7f7f7)}, {0.75, hex(0xef8a62)}, {1.0, hex(0xb2182b)}};
-  if (field == "density") return {{0.0, hex(0xdeebf7)}, {0.5, hex(0x6baed6)}, {1.0, hex(0x08306b)}};
-  if (layer == "interface")
-    return {
-        {0.0, hex(0x2c7bb6)}, {0.25, hex(0xabd9e9)}, {0.5, hex(0xffffbf)}, {0.75, hex(0xfdae61)}, {1.0, hex(0xd7191c)}};
-  return {
-      {0.0, hex(0xffffcc)}, {0.25, hex(0xa1dab4)}, {0.5, hex(0x41b6c4)}, {0.75, hex(0x2c7fb8)}, {1.0, hex(0x253494)}};
 }
 
 vtkSmartPointer<vtkLookupTable> lookup_table(const std::string& layer, const std::string& field, const ColourRange& r) {

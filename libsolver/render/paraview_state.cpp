@@ -1,5 +1,7 @@
 #include "libsolver/render/paraview_state.hpp"
 
+#include "libsolver/render/colour_maps.hpp"
+
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -168,15 +170,18 @@ Colouring slice_colouring(const std::string& field) {
 
 enum class BarCorner { LowerLeft = 1, LowerRight = 2, UpperRight = 5 };
 
-/// A cool-to-warm map (ParaView's default, the blue-white-red of our own pictures) fixed to
+/// The map of `field` on `layer` (colour_maps.hpp, the one of our own pictures) fixed to
 /// `range`, and its colour bar in `corner`; returns the map's id.
-int add_colour_map(State& state, std::vector<int>& view_reps, const std::string& layer, const Colouring& c,
-                   const ColourRange& range, const std::string& title, BarCorner corner) {
-  const double mid = 0.5 * (range.lo + range.hi);
+int add_colour_map(State& state, std::vector<int>& view_reps, const std::string& layer, const std::string& field,
+                   const Colouring& c, const ColourRange& range, const std::string& title, BarCorner corner) {
+  std::vector<std::string> points;
+  for (const ColourStop& s : colour_map(layer, field)) {
+    points.push_back(number(range.lo + s.at * (range.hi - range.lo)));
+    for (double channel : s.rgb) points.push_back(number(channel));
+  }
   Proxy& lut = state.add("lookup_tables", "PVLookupTable", "lookup_tables", layer + "_" + c.array + ".PVLookupTable");
-  lut.set("RGBPoints", {number(range.lo), "0.23137254902", "0.298039215686", "0.752941176471", number(mid), "0.865",
-                        "0.865", "0.865", number(range.hi), "0.705882352941", "0.0156862745098", "0.149019607843"})
-      .set("ColorSpace", 3)
+  lut.set("RGBPoints", points)
+      .set("ColorSpace", 0)  // RGB, as VTK's colour transfer function interpolates ours
       .set("NanColor", Eigen::Vector3d(1, 1, 0))
       .set("AutomaticRescaleRangeMode", -1)  // "Never": a time step must not change the range
       .set("ScalarRangeInitialized", 1)
@@ -258,8 +263,8 @@ void write_paraview_state(const std::string& path, const RunSeriesFiles& files, 
       time_sources.push_back(clip.id);
     }
     const Colouring c = wall_colouring(view.wall.field);
-    const int lut =
-        add_colour_map(state, reps, "wall", c, view.wall.range, field_label(view.wall.field), BarCorner::LowerRight);
+    const int lut = add_colour_map(state, reps, "wall", view.wall.field, c, view.wall.range,
+                                   field_label(view.wall.field), BarCorner::LowerRight);
     add_coloured_surface(state, reps, "wall", shown, c, lut, view.wall.opacity);
   }
 
@@ -269,8 +274,8 @@ void write_paraview_state(const std::string& path, const RunSeriesFiles& files, 
     resample.input("SourceDataArrays", fields).input("DestinationMesh", surface);
     time_sources.push_back(resample.id);
     const Colouring c{"velocity", false};
-    const int lut = add_colour_map(state, reps, "interface", c, view.interface.speed_range, field_label("speed"),
-                                   BarCorner::UpperRight);
+    const int lut = add_colour_map(state, reps, "interface", "speed", c, view.interface.speed_range,
+                                   field_label("speed"), BarCorner::UpperRight);
     add_coloured_surface(state, reps, "interface", resample.id, c, lut, view.interface.opacity);
   } else if (interface_plain) {
     Proxy& rep = state.add("representations", "GeometryRepresentation", "representations", "interface");
@@ -301,8 +306,8 @@ void write_paraview_state(const std::string& path, const RunSeriesFiles& files, 
     };
     const int fluid_cut = cut(fields, "slice");
     const Colouring c = slice_colouring(view.slice.field);
-    const int lut =
-        add_colour_map(state, reps, "slice", c, view.slice.range, field_label(view.slice.field), BarCorner::LowerLeft);
+    const int lut = add_colour_map(state, reps, "slice", view.slice.field, c, view.slice.range,
+                                   field_label(view.slice.field), BarCorner::LowerLeft);
     add_coloured_surface(state, reps, "slice", fluid_cut, c, lut, 1.0);
     if (section) {
       // The section's polygons merge into one sheet whose feature edges are the wall's outline

@@ -33,8 +33,8 @@ struct RunSeriesFiles {
 /// - slice: a Slice of the fields normal to axis slice.axis at slice.position [m], coloured by the
 ///   cell array of slice.field ("speed": |velocity|) over slice.range; with slice.wall_section,
 ///   the outline of the structure's Slice on the same plane in black.
-/// Every coloured layer has its own cool-to-warm colour map, fixed to its range (never rescaled
-/// by ParaView), and a colour bar titled field_label(field). The render view is
+/// Every coloured layer has its own colour map, that of our own pictures (colour_maps.hpp),
+/// fixed to its range (never rescaled by ParaView), and a colour bar titled field_label(field). The render view is
 /// view.width x view.height pixels (its layout previews that size), white, orthographic, with the
 /// camera of `view` in metres, view.title as text at the top, no orientation axes; the animation
 /// scene, time keeper and view are at `time`, snapping to the series' time steps.

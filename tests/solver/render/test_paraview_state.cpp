@@ -15,6 +15,8 @@
 
 #include "libsolver/render/paraview_state.hpp"
 
+#include "libsolver/render/colour_maps.hpp"
+
 namespace gisim::solver::render {
 namespace {
 
@@ -201,9 +203,16 @@ TEST_F(ParaviewState, RangesFilesAndTimeOfTheViewAreWritten) {
   EXPECT_EQ(s.numbers(wall, "Opacity"), std::vector<double>{v.wall.opacity});
   vtkXMLDataElement* lut = s.target(wall, "LookupTable");
   const std::vector<double> rgb = s.numbers(lut, "RGBPoints");
-  ASSERT_EQ(rgb.size(), 12u);
+  // The map of our own pictures: its stops spread over the range, the same colours.
+  const auto stops = colour_map("wall", "lambda");
+  ASSERT_EQ(rgb.size(), 4 * stops.size());
   EXPECT_EQ(rgb[0], v.wall.range.lo);
-  EXPECT_EQ(rgb[8], v.wall.range.hi);
+  EXPECT_EQ(rgb[rgb.size() - 4], v.wall.range.hi);
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    EXPECT_NEAR(rgb[4 * k], v.wall.range.lo + stops[k].at * (v.wall.range.hi - v.wall.range.lo), 1e-15);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(rgb[4 * k + 1 + c], stops[k].rgb[c]);
+  }
+  EXPECT_EQ(s.values(lut, "ColorSpace"), std::vector<std::string>{"0"});
   EXPECT_EQ(s.values(lut, "AutomaticRescaleRangeMode"), std::vector<std::string>{"-1"});
   bool wall_bar = false;
   for (vtkXMLDataElement* bar : s.of_type("ScalarBarWidgetRepresentation"))
@@ -227,7 +236,7 @@ TEST_F(ParaviewState, RangesFilesAndTimeOfTheViewAreWritten) {
   vtkXMLDataElement* slice_lut = s.target(slice_rep, "LookupTable");
   EXPECT_NE(slice_lut, lut) << "the slice's range needs its own colour map";
   EXPECT_EQ(s.numbers(slice_lut, "RGBPoints").at(0), v.slice.range.lo);
-  EXPECT_EQ(s.numbers(slice_lut, "RGBPoints").at(8), v.slice.range.hi);
+  EXPECT_EQ(s.numbers(slice_lut, "RGBPoints").end()[-4], v.slice.range.hi);
   EXPECT_EQ(s.values(slice_lut, "VectorMode"), std::vector<std::string>{"0"});  // Magnitude
 
   // The wall's section on the same plane, black.
@@ -280,7 +289,7 @@ TEST_F(ParaviewState, InterfaceIsColouredByTheFluidVelocityResampledOntoIt) {
   EXPECT_EQ(s.target(rep, "Input"), resample);
   EXPECT_EQ(s.values(rep, "ColorArrayName"), (std::vector<std::string>{"", "", "", "0", "velocity"}));
   EXPECT_EQ(s.numbers(s.target(rep, "LookupTable"), "RGBPoints").at(0), 0.001);
-  EXPECT_EQ(s.numbers(s.target(rep, "LookupTable"), "RGBPoints").at(8), 0.02);
+  EXPECT_EQ(s.numbers(s.target(rep, "LookupTable"), "RGBPoints").end()[-4], 0.02);
 }
 
 TEST_F(ParaviewState, UnresolvedViewOrUnwritablePathThrows) {
