@@ -27,7 +27,7 @@ add_test(NAME peristalsis_smoke_run
 set_tests_properties(peristalsis_smoke_run PROPERTIES FIXTURES_SETUP peristalsis_smoke TIMEOUT 900
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_executable(test_solver_peristalsis_smoke test_peristalsis_smoke.cpp)
-target_link_libraries(test_solver_peristalsis_smoke PRIVATE gisim_solver GTest::gtest_main)
+target_link_libraries(test_solver_peristalsis_smoke PRIVATE gisim_solver GTest::gtest_main ${VTK_LIBRARIES})
 target_compile_definitions(test_solver_peristalsis_smoke PRIVATE
   GISIM_PERISTALSIS_SMOKE="${PERISTALSIS_SMOKE_RESULTS}/peristalsis/smoke")
 gtest_discover_tests(test_solver_peristalsis_smoke DISCOVERY_TIMEOUT 60

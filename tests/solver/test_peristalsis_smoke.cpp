@@ -17,8 +17,14 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPointData.h>
+#include <vtkUnsignedCharArray.h>
 
 #include "libsolver/analysis/peristalsis_report.hpp"
+#include "libsolver/io/wall_view.hpp"
 
 using namespace gisim::solver;
 namespace fs = std::filesystem;
@@ -276,4 +282,57 @@ TEST(PeristalsisSmoke, FlippedOutflowAndLeakFailWhereTheGridResolvesThePylorus) 
   EXPECT_EQ(f.outflow.verdict, Verdict::Fail) << f.outflow.reason;
   const PeristalsisReport l = perturbed("leak_fine", leak, {}, fine);
   EXPECT_EQ(l.outflow.verdict, Verdict::Fail) << l.outflow.reason;
+}
+
+// The pipeline's 3D stage (gisim render): every view has its four stills, its movie and its
+// ParaView state, and the wall picture shows the contracting ring exactly when the frame has
+// one: red pixels (lambda up to about 0.72 in the map) in the scene's band, above the colour
+// bar, when the frame's smallest lambda is below 0.7, none when it is above 0.8.
+TEST(PeristalsisSmoke, WallPicturesShowTheRingWhenTheFrameHasOne) {
+  std::ifstream in(kResults + "/pictures/3d/render.json");
+  ASSERT_TRUE(in.good()) << "no render.json: did the pipeline's render stage run?";
+  const nlohmann::json r = nlohmann::json::parse(in);
+  ASSERT_EQ(r.at("views").size(), 3u);
+  for (const auto& v : r.at("views")) {
+    EXPECT_EQ(v.at("stills").size(), 4u) << v.at("name");
+    EXPECT_TRUE(fs::is_regular_file(v.at("mp4").get<std::string>()));
+    EXPECT_TRUE(fs::is_regular_file(v.at("gif").get<std::string>()));
+    EXPECT_TRUE(fs::is_regular_file(v.at("paraview_state").get<std::string>()));
+  }
+  const auto& wall = r.at("views").at(0);
+  ASSERT_EQ(wall.at("name"), "wall");
+  int with_ring = 0, without_ring = 0;
+  for (const auto& still : wall.at("stills")) {
+    const std::string png = still.get<std::string>();
+    // <view>_t<T>.png: the frame nearest T.
+    const double t = std::stod(png.substr(png.rfind("_t") + 2));
+    const double min_lambda = read_wall_view(nearest_structure_frame(kRun, t).path, "lambda").value.minCoeff();
+    vtkNew<vtkPNGReader> reader;
+    reader->SetFileName(png.c_str());
+    reader->Update();
+    int dims[3];
+    reader->GetOutput()->GetDimensions(dims);
+    EXPECT_EQ(dims[0], 1200);
+    EXPECT_EQ(dims[1], 1000);
+    auto* rgb = vtkUnsignedCharArray::SafeDownCast(reader->GetOutput()->GetPointData()->GetScalars());
+    ASSERT_NE(rgb, nullptr);
+    const int c = rgb->GetNumberOfComponents();
+    long red = 0;
+    // VTK's rows run bottom-up; the band is 15%..91% of the height from the bottom.
+    for (int row = int(0.16 * dims[1]); row < int(0.90 * dims[1]); ++row)
+      for (int col = 0; col < dims[0]; ++col) {
+        const vtkIdType p = (vtkIdType(row) * dims[0] + col) * c;
+        const int r_ = rgb->GetValue(p), g = rgb->GetValue(p + 1), b = rgb->GetValue(p + 2);
+        red += r_ > 60 && r_ > 3 * g && r_ > 2 * b;
+      }
+    if (min_lambda < 0.7) {
+      EXPECT_GT(red, 300) << png << ": min lambda " << min_lambda;
+      ++with_ring;
+    } else if (min_lambda > 0.8) {
+      EXPECT_LT(red, 50) << png << ": min lambda " << min_lambda;
+      ++without_ring;
+    }
+  }
+  EXPECT_GE(with_ring, 2) << "the stills at 2.25 and 3 s should catch the ring";
+  EXPECT_GE(without_ring, 1) << "the still at 0.5 s should have no ring";
 }
