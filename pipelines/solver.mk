@@ -2,6 +2,8 @@
 #   make -C pipelines fluid-example   the two-fluid example (heavy bolus drop) into $(RESULTS)/fluid/bolus_drop,
 #                                     its 3D pictures and movies (gisim render) into .../bolus_drop/render
 #   make -C pipelines bench-fluid     throughput of a 3D two-phase problem (density ratio 1000)
+#   make -C pipelines bench-render    gisim render's cost: seconds per picture, movie encoding, peak
+#                                     memory, on the bolus drop and on each Example 1 run present
 # bench-fluid runs data/cases/bench_fluid_{64,128}.json (water drop and wavy water layer in
 # air; 30 and 10 steps, fields written at the first and last step) on 1 and 2 threads and prints, per run, wall time,
 # cell-steps per second, the time shares (advection, level set, pressure, output), Poisson
@@ -23,7 +25,20 @@ $(FLUID_OUT)/bolus_drop/render/render.json: $(FLUID_OUT)/bolus_drop/diagnostics.
 	$(TIMEIT) $(BIN)/gisim render $(FLUID_OUT)/bolus_drop --out $(FLUID_OUT)/bolus_drop/render --times 0,0.1,0.2 \
 	  --movie --quiet
 
-.PHONY: fluid-example bench-fluid
+# Rendering cost, from each run's render.json (written by the render itself) and GNU time: the
+# bolus drop always (its run is made if missing), Example 1's presets where their runs exist.
+RENDER_BENCH := $(RESULTS)/bench/render
+bench-render: $(FLUID_OUT)/bolus_drop/diagnostics.csv $(BIN)/gisim
+	@for run in $(FLUID_OUT)/bolus_drop $(wildcard $(RESULTS)/peristalsis/*/run); do \
+	  case $$run in */bolus_drop) views=""; times=0.1,0.2; name=bolus_drop;; \
+	    *) views="--views $(DATA)/views/peristalsis.json"; times=1.5,2.25; name=$$(basename $$(dirname $$run));; esac; \
+	  [ -f $$run/run_summary.json ] || [ $$name = bolus_drop ] || continue; \
+	  echo "bench-render: $$name ($$run)"; \
+	  $(TIMEIT) $(BIN)/gisim render $$run $$views --out $(RENDER_BENCH)/$$name --times $$times --movie --quiet \
+	    2>&1 >/dev/null | grep -E 'pictures in|wall'; \
+	done
+
+.PHONY: fluid-example bench-fluid bench-render
 fluid-example: $(FLUID_OUT)/bolus_drop/render/render.json
 
 # The default pipeline shows the flow core at work on the two-fluid example.
@@ -36,4 +51,4 @@ bench-fluid: $(BIN)/gisim
 	    --out $(FLUID_BENCH)/$${n}_$${t}threads 2>&1 | grep -E '^\[gisim\]|wall'; \
 	done; done
 
-BENCH_TARGETS += bench-fluid
+BENCH_TARGETS += bench-fluid bench-render

@@ -7,7 +7,10 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCellDataToPointData.h>
 #include <vtkClipPolyData.h>
+#include <vtkTrivialProducer.h>
+#include <vtkAlgorithmOutput.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCutter.h>
 #include <vtkDoubleArray.h>
@@ -436,6 +439,19 @@ void FrameRenderer::render(const FrameData& data, const std::string& png_path) {
     actor->GetProperty()->BackfaceCullingOff();
     m.renderer->AddActor(actor);
   };
+  auto add_wall = [&](vtkAlgorithmOutput* port) {
+    if (!v.wall.smooth) {
+      port->GetProducer()->Update();
+      add_surface(vtkPolyData::SafeDownCast(port->GetProducer()->GetOutputDataObject(port->GetIndex())), m.wall_lut,
+                  true, v.wall.opacity);
+      return;
+    }
+    vtkNew<vtkCellDataToPointData> to_points;
+    to_points->SetInputConnection(port);
+    to_points->PassCellDataOff();
+    to_points->Update();
+    add_surface(vtkPolyData::SafeDownCast(to_points->GetOutput()), m.wall_lut, false, v.wall.opacity);
+  };
   double slice_at = 0;
   const double metres_per_pixel = 2 * v.camera.parallel_scale / v.height;
   const Eigen::Vector3d towards_camera = (v.camera.position - v.camera.focal_point).normalized();
@@ -452,9 +468,11 @@ void FrameRenderer::render(const FrameData& data, const std::string& png_path) {
         clip->SetClipFunction(plane);
         clip->InsideOutOn();  // keeps n . (x - origin) < 0, the side away from the normal
         clip->Update();
-        add_surface(clip->GetOutput(), m.wall_lut, true, v.wall.opacity);
+        add_wall(clip->GetOutputPort());
       } else {
-        add_surface(wall, m.wall_lut, true, v.wall.opacity);
+        vtkNew<vtkTrivialProducer> source;
+        source->SetOutput(wall);
+        add_wall(source->GetOutputPort());
       }
     }
   if (v.interface.enabled && data.interface && !data.interface->triangles.empty())

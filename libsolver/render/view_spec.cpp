@@ -108,6 +108,7 @@ ViewSpec read_view(JsonReader r) {
     v.wall.field = w.choice("field", v.wall.field, wall_fields());
     v.wall.range = read_range(w, "range", v.wall.field == "speed" ? "m/s" : "-");
     v.wall.opacity = read_opacity(w, v.wall.opacity);
+    v.wall.smooth = w.boolean("smooth", v.wall.smooth);
     w.finish();
   }
   if (r.has("interface")) {

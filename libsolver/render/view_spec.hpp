@@ -41,6 +41,9 @@ struct WallLayer {
   std::string field = "lambda";  ///< one of wall_fields()
   ColourRange range;
   double opacity = 1;  ///< (0, 1]
+  /// Colours blended across the surface from each node's mean over its faces (as ParaView's
+  /// Cell Data to Point Data), instead of one flat colour per tet face.
+  bool smooth = true;
 };
 
 /// The fluid interface (zero level set) coloured by the fluid speed there.

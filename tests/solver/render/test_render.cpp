@@ -482,3 +482,21 @@ TEST(Render, AutomaticRangesAreWidenedToRoundNumbers) {
   v.wall.range = {0.5, 1.0};  // given ranges are kept
   EXPECT_DOUBLE_EQ(resolve_view(v, e).wall.range.lo, 0.5);
 }
+
+TEST(Render, TranslucentWallLetsTheBackgroundThrough) {
+  const fs::path run = scratch("translucent");
+  write_run(run, 1, false);
+  ViewSpec opaque = front_view("opaque"), translucent = front_view("translucent");
+  translucent.wall.opacity = 0.4;
+  const RenderResult r = render(run, {opaque, translucent}, {0.0});
+  const Image solid = read_png(r.views[0].stills[0]), seen_through = read_png(r.views[1].stills[0]);
+  const Eigen::Vector2d left = pixel_of(resolved_from_summary(r, 0, opaque), {-0.01, -kHalfY, 0});
+  // Opaque, lambda 0.5 is dark red (#67001f, green 0, plus about 25 of specular light); at
+  // opacity 0.4 over its own back face and the white background, 0.6^2 = 36% of white shows:
+  // green rises to about 110 of 255.
+  auto green_of = [&](const Image& img) { return img.at(int(left.x()), int(left.y()))[1]; };
+  EXPECT_LT(green_of(solid), 40);
+  EXPECT_GT(green_of(seen_through), 60);
+  EXPECT_LT(green_of(seen_through), 130);
+  EXPECT_GT(seen_through.at(int(left.x()), int(left.y()))[0], green_of(seen_through) + 40);  // still red
+}
