@@ -3,16 +3,15 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
-
-extern char** environ;
 
 namespace gisim::solver::render {
 namespace {
@@ -26,25 +25,47 @@ HeadlessDisplay::HeadlessDisplay() {
     display_ = d;
     return;
   }
+  // The binary is found on PATH before forking: between fork and exec only async-signal-safe
+  // calls are allowed in a process that may have threads.
+  std::string xvfb;
+  for (const char* dirs = std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin"; *dirs != '\0';) {
+    const char* end = std::strchr(dirs, ':');
+    const std::string dir(dirs, end ? std::size_t(end - dirs) : std::strlen(dirs));
+    const std::string candidate = (dir.empty() ? "." : dir) + "/Xvfb";
+    if (access(candidate.c_str(), X_OK) == 0) {
+      xvfb = candidate;
+      break;
+    }
+    if (!end) break;
+    dirs = end + 1;
+  }
+  if (xvfb.empty())
+    throw std::runtime_error(std::string("render: no display ($DISPLAY is not set) and no Xvfb on PATH; ") +
+                             kInstallHint);
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("render: cannot create a pipe for Xvfb");
   fcntl(fds[0], F_SETFD, FD_CLOEXEC);
   const std::string fd_text = std::to_string(fds[1]);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  // Xvfb's own chatter (font paths, extensions) is not the user's business.
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
   const char* argv[] = {"Xvfb",         "-displayfd", fd_text.c_str(), "-screen",  "0",
                         "4096x4096x24", "-nolisten",  "tcp",           "-noreset", nullptr};
-  const int rc = posix_spawnp(&pid_, "Xvfb", &actions, nullptr, const_cast<char* const*>(argv), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const int quiet = open("/dev/null", O_WRONLY | O_CLOEXEC);
+  pid_ = fork();
+  if (pid_ == 0) {
+    // Xvfb goes when this process goes, even when it is killed and no destructor runs.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    // Its own chatter (font paths, extensions) is not the user's business.
+    if (quiet >= 0) {
+      dup2(quiet, 1);
+      dup2(quiet, 2);
+    }
+    execv(xvfb.c_str(), const_cast<char* const*>(argv));
+    _exit(127);
+  }
+  if (quiet >= 0) close(quiet);
   close(fds[1]);
-  if (rc != 0) {
+  if (pid_ < 0) {
     close(fds[0]);
-    pid_ = -1;
-    throw std::runtime_error(std::string("render: no display ($DISPLAY is not set) and Xvfb cannot be started; ") +
-                             kInstallHint);
+    throw std::runtime_error(std::string("render: cannot start Xvfb (fork failed); ") + kInstallHint);
   }
   // Xvfb writes the display number and a newline once it accepts connections.
   std::string number;

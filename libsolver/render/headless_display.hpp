@@ -9,9 +9,9 @@ namespace gisim::solver::render {
 
 class HeadlessDisplay {
  public:
-  /// Uses $DISPLAY if set; else starts `Xvfb -displayfd` (a 4096 x 4096 x 24 screen, no TCP)
-  /// and sets DISPLAY for this process. Throws std::runtime_error with the fix (install xvfb)
-  /// when Xvfb cannot be started or does not answer within 20 s.
+  /// Uses $DISPLAY if set; else starts `Xvfb -displayfd` (a 4096 x 4096 x 24 screen, no TCP,
+  /// ended by the kernel if this process dies first) and sets DISPLAY for this process. Throws std::runtime_error with
+  /// the fix (install xvfb) when Xvfb cannot be started or does not answer within 20 s.
   HeadlessDisplay();
   ~HeadlessDisplay();  ///< stops the Xvfb it started and restores DISPLAY
   HeadlessDisplay(const HeadlessDisplay&) = delete;
