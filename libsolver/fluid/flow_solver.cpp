@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,7 +57,10 @@ void for_each_cell(const Grid& grid, Body&& body) {
 FlowSolver::FlowSolver(const FlowParameters& parameters)
     : par_(parameters),
       two_phase_(parameters.fluids[0].density != parameters.fluids[1].density ||
-                 parameters.fluids[0].viscosity != parameters.fluids[1].viscosity) {
+                 parameters.fluids[0].viscosity != parameters.fluids[1].viscosity),
+      density_bounds_{std::min(parameters.fluids[0].density, parameters.fluids[1].density),
+                      std::max(parameters.fluids[0].density, parameters.fluids[1].density)},
+      density_round_off_(1e-9 * density_bounds_[1]) {
   const Grid& g = par_.grid;
   for (int c = 0; c < 3; ++c) {
     const auto range = face_unknown_range(g, par_.boundaries, c);
@@ -236,6 +241,7 @@ StepReport FlowSolver::step(double dt) {
   const double band = par_.reinit_interval > 0 ? (par_.reinit_interval * par_.cfl + 6) * g.h : HUGE_VAL;
   bool varying_force = false;
   for (const ForceSource* f : force_sources_) varying_force = varying_force || f->varies_within_step();
+  std::atomic<long> bounded{0};
   for (int stage = 0; stage < 3; ++stage) {
     const double e = extrapolate ? extrapolation[stage] : 0.0;
     for (int c = 0; c < 3; ++c) {
@@ -264,10 +270,22 @@ StepReport FlowSolver::step(double dt) {
       const double* p = s.pressure.data();
       for_each_face(g, unknowns_[c], [&](int, int, int, std::ptrdiff_t i) {
         const double force = rm[i] + rho[i] * gc + f[i] - (p[i] - p[i - sc]) * inv_h;
-        const double rho_next = w_old * rho0[i] + w_new * (rho[i] + dt * rr[i]);
+        // A face holds a mixture of the two fluids, so its density lies between theirs. The
+        // transported density can leave that range (the advecting field is not divergence-free
+        // on the staggered cells, and CUI is bounded only below its CFL limit): at a ratio of
+        // 1000 an undershoot of 0.1% of the jump made a gas face's density negative, the
+        // pressure matrix indefinite and PCG break down (rising bubble, 64^3, step 288). The
+        // bounded density goes on; the velocity stays the transported pair's m / rho (of either
+        // sign: both carry the same flux), which keeps a uniform stream uniform, except where
+        // that density is within half the lighter fluid's of zero and m / rho is noise.
+        const double transported = w_old * rho0[i] + w_new * (rho[i] + dt * rr[i]);
+        const double rho_next = std::clamp(transported, density_bounds_[0], density_bounds_[1]);
+        // Counted beyond round-off (1e-9 of the heavier density), where the bound changes the physics.
+        if (std::abs(rho_next - transported) > density_round_off_)
+          bounded.fetch_add(1, std::memory_order_relaxed);  // rare: no contention
         const double m_next = w_old * rho0[i] * un[i] + w_new * (rho[i] * u[i] + dt * force);
         rho[i] = rho_next;
-        u[i] = m_next / rho_next;
+        u[i] = m_next / (std::abs(transported) >= 0.5 * density_bounds_[0] ? transported : rho_next);
       });
     }
     fill_face_scalar_ghosts(g, bc, rho_);
@@ -283,6 +301,8 @@ StepReport FlowSolver::step(double dt) {
     lap(times_.level_set);
   }
 
+  report.bounded_density_faces = bounded.load();
+
   // Projection: div(dt/rho grad q) = div u*, u = u* - dt/rho grad q, p += q.
   const double inv_h = 1.0 / g.h;
   for (int c = 0; c < 3; ++c) {
@@ -296,7 +316,11 @@ StepReport FlowSolver::step(double dt) {
     div_[i] = d * inv_h / dt;
   });
   Field& q = s.pressure_increment;
-  report.poisson = poisson_->solve(rhs_rho_, div_, q, par_.poisson_tolerance, par_.poisson_max_iterations);
+  try {
+    report.poisson = poisson_->solve(rhs_rho_, div_, q, par_.poisson_tolerance, par_.poisson_max_iterations);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("step " + std::to_string(s.step + 1) + ": " + e.what());
+  }
   fill_pressure_ghosts(g, bc, q);
   // previous <- u^n, velocity <- u*, then correct u* in place.
   std::swap(s.previous_velocity, s.velocity);
@@ -327,7 +351,18 @@ StepReport FlowSolver::step(double dt) {
     report.reinitialised = true;
   }
   lap(times_.level_set);
-  check_state("after projection");
+  try {
+    check_state("after projection");
+  } catch (const std::runtime_error& e) {
+    // A velocity blown up by a failed pressure solve: name the cause, not only the symptom.
+    if (report.poisson.relative_residual <= par_.poisson_tolerance) throw;
+    char cause[200];
+    std::snprintf(cause, sizeof cause,
+                  "; this step's pressure solve ended at relative residual %.3g after %d iterations "
+                  "(pressure.tolerance %.3g)",
+                  report.poisson.relative_residual, report.poisson.iterations, par_.poisson_tolerance);
+    throw std::runtime_error(e.what() + std::string(cause));
+  }
   report.max_divergence = max_divergence(s.velocity);
   return report;
 }

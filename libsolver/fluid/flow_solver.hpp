@@ -65,6 +65,9 @@ struct StepReport {
   double advection_power = 0;         ///< sum of u^n . (convective momentum rhs at t^n) h^3 [W]; 0 for a
                                       ///< skew-symmetric scheme, < 0 for the limiter's numerical dissipation
   double projection_energy_loss = 0;  ///< KE(u*) - KE(u^{n+1}) [J]: what the projection removes
+  /// Face updates (faces x Runge-Kutta stages) whose transported density left the two fluids'
+  /// range by more than 1e-9 of the heavier density and was brought back to its nearer end.
+  long bounded_density_faces = 0;
 };
 
 struct Diagnostics {
@@ -155,6 +158,9 @@ class FlowSolver {
 
   FlowParameters par_;
   bool two_phase_ = true;  ///< the fluids differ in density or viscosity
+  /// [lower, upper] density of a face [kg/m^3]: the lighter and the heavier fluid's.
+  std::array<double, 2> density_bounds_{0, 0};
+  double density_round_off_ = 0;  ///< [kg/m^3], 1e-9 of the heavier density: a bounded one counts beyond it
   std::array<FaceBox, 3> unknowns_;
   FlowState state_;
   FaceField body_force_;

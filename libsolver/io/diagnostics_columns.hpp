@@ -34,6 +34,8 @@ inline constexpr Name outside_centroid[3] = {
 inline constexpr Name poisson_iterations{"poisson_iterations", ""};
 inline constexpr Name poisson_residual{"poisson_relative_residual", "1"};
 inline constexpr Name poisson_converged{"poisson_converged", ""};  ///< 1: residual <= pressure.tolerance
+/// Face updates of the step whose transported density left the fluids' range and was bounded.
+inline constexpr Name bounded_density_faces{"bounded_density_faces", ""};
 inline constexpr Name wall{"wall_s", "s"};
 
 // diagnostics.csv, an immersed structure's part.

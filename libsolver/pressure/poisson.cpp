@@ -1,6 +1,10 @@
 #include "libsolver/pressure/poisson.hpp"
 
 #include <HYPRE_struct_ls.h>
+#include <string>
+#include <stdexcept>
+#include <cstdio>
+#include <cmath>
 #include <mpi.h>
 
 #include <cstdlib>
@@ -81,6 +85,37 @@ PoissonSolver::~PoissonSolver() {
 }
 
 namespace {
+// "pressure solve: face coefficient 1/rho = V m^3/kg on the z face between cells (i, j, k-1) and
+// (i, j, k) is not a positive number ...", for the first face <= 0 the matrix uses.
+std::string first_bad_coefficient(const Grid& g, const FaceField& beta) {
+  static const char* axes[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k < g.n[2] + (d == 2); ++k)
+      for (int j = 0; j < g.n[1] + (d == 1); ++j)
+        for (int i = 0; i < g.n[0] + (d == 0); ++i) {
+          const double v = beta.c[d][g.index(i, j, k)];
+          if (!(v <= 0)) continue;
+          int below[3] = {i, j, k};
+          --below[d];
+          const int at[3] = {i, j, k};
+          char where[96];
+          if (below[d] < 0)
+            std::snprintf(where, sizeof where, "below cell (%d, %d, %d)", i, j, k);
+          else if (at[d] == g.n[d])
+            std::snprintf(where, sizeof where, "above cell (%d, %d, %d)", below[0], below[1], below[2]);
+          else
+            std::snprintf(where, sizeof where, "between cells (%d, %d, %d) and (%d, %d, %d)", below[0], below[1],
+                          below[2], i, j, k);
+          char text[320];
+          std::snprintf(text, sizeof text,
+                        "pressure solve: face coefficient 1/rho = %.6g m^3/kg on the %s face %s is not a positive "
+                        "number (a face density <= 0 makes the pressure matrix indefinite)",
+                        v, axes[d], where);
+          return text;
+        }
+  return "pressure solve: a face coefficient is not a positive number";
+}
+
 // Makes the singular (pure Neumann/periodic) system regular without changing the
 // solution of a compatible right-hand side: q is fixed to 0 in cell (0,0,0), its
 // redundant equation is replaced by the identity and its couplings are removed from
@@ -124,7 +159,10 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
   double mean = 0;
   for (int k = 0; k < nz; ++k) mean += m.plane_sums[k];
   mean = m.singular ? mean / double(g.cell_count()) : 0.0;
-#pragma omp parallel for schedule(static) if (g.threaded())
+  // A coefficient <= 0 (a face density <= 0) makes the matrix indefinite: PCG would break down
+  // or return a wrong pressure without a word.
+  bool positive = true;
+#pragma omp parallel for schedule(static) reduction(&& : positive) if (g.threaded())
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -138,6 +176,8 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
           for (int side = 0; side < 2; ++side) {
             const bool on_boundary = side == 0 ? idx[d] == 0 : idx[d] == g.n[d] - 1;
             const double w = beta.c[d][side == 0 ? c : c + s] * inv_h2;
+            // NaN passes here: a blow-up is reported by the velocity check that names it.
+            positive = positive && !(w <= 0);
             double off = -w;
             if (on_boundary && !m.bc.periodic(d)) {
               off = 0;
@@ -152,6 +192,7 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
         a[0] = diag;
         m.vector_values[row] = -(rhs[c] - mean);
       }
+  if (!positive) throw std::runtime_error(first_bad_coefficient(g, beta));
   if (m.singular) pin_first_cell(g, m.bc, m.matrix_values, m.vector_values);
   int entries[7] = {0, 1, 2, 3, 4, 5, 6};
   HYPRE_StructMatrixSetBoxValues(m.A, m.lower, m.upper, 7, entries, m.matrix_values.data());

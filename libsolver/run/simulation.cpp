@@ -197,6 +197,8 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
   c.push_back(csv_column(col::poisson_converged, [this](std::ostream& o) {
     o << (initial_row_ || row_.fluid.poisson.relative_residual <= case_.flow.poisson_tolerance ? 1 : 0);
   }));
+  c.push_back(
+      csv_column(col::bounded_density_faces, [this](std::ostream& o) { o << row_.fluid.bounded_density_faces; }));
   c.push_back(csv_column(col::wall, [this](std::ostream& o) { o << omp_get_wtime() - wall_start_; }));
   return c;
 }
