@@ -120,6 +120,46 @@ void FlowSolver::density_at_cells(Field& rho) const {
 
 void FlowSolver::viscosity_at_cells(Field& mu) const { cell_viscosity(state_.level_set, mu); }
 
+// The explicit viscous term of face f (component c) has the diagonal
+//   (2 mu_above + 2 mu_below + sum of the 4 edge viscosities) / (h^2 rho_f),
+// with cell viscosities and edge means of four cells (fluid/viscous.cpp). Divided by 8 it is
+// mu / rho for one fluid, so the one-fluid bound h^2 / (6 nu) keeps its calibration. Near the
+// interface the viscosities come from cells up to a cell away from the face while its density
+// is the face's own: a face of gas density next to cells of liquid viscosity diffuses faster
+// than either fluid (the 32^3 rising bubble, ratio 1000, grew exponentially from t = 0.055 at
+// the phases' bound and stayed at its physical 0.3 m/s with dt 32x smaller). Faces farther
+// than eps + 2h from the interface see one fluid only and are skipped.
+double FlowSolver::interface_viscous_diffusivity() const {
+  const Grid& g = par_.grid;
+  const double eps = par_.interface_half_width_cells * g.h, band = eps + 2 * g.h;
+  const double r_in = par_.fluids[0].density, r_out = par_.fluids[1].density;
+  const double m_in = par_.fluids[0].viscosity, m_out = par_.fluids[1].viscosity;
+  const Field& phi = state_.level_set;
+  auto mu = [&](std::ptrdiff_t cell) { return m_in + (m_out - m_in) * smoothed_heaviside(phi[cell], eps); };
+  double nu = 0;
+  for (int c = 0; c < 3; ++c) {
+    const std::ptrdiff_t sc = g.stride(c);
+    const FaceBox& b = unknowns_[c];
+#pragma omp parallel for schedule(static) reduction(max : nu) if (g.threaded())
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+          const std::ptrdiff_t f = g.index(i, j, k);
+          if (std::min(std::abs(phi[f]), std::abs(phi[f - sc])) > band) continue;
+          double diagonal = 2 * (mu(f) + mu(f - sc));
+          for (int d = 0; d < 3; ++d) {
+            if (d == c) continue;
+            const std::ptrdiff_t sd = g.stride(d);
+            for (const std::ptrdiff_t e : {f, f - sd})  // the edges above and below along d
+              diagonal += 0.25 * (mu(e) + mu(e - sc) + mu(e + sd) + mu(e + sd - sc));
+          }
+          const double rho = r_in + (r_out - r_in) * smoothed_heaviside(0.5 * (phi[f] + phi[f - sc]), eps);
+          nu = std::max(nu, diagonal / (8 * rho));
+        }
+  }
+  return nu;
+}
+
 std::pair<double, DtLimit> FlowSolver::compute_dt(double t_end) const {
   const Grid& g = par_.grid;
   double speed_sum = 0;
@@ -133,9 +173,9 @@ std::pair<double, DtLimit> FlowSolver::compute_dt(double t_end) const {
         for (int i = b.lo[0]; i < b.hi[0]; ++i) m = std::max(m, std::abs(u[g.index(i, j, k)]));
     speed_sum += m;
   }
-  // mu(H)/rho(H) with both linear in H is monotone in H: the extremes are the phases.
   double nu_max = 0;
   for (const auto& f : par_.fluids) nu_max = std::max(nu_max, f.viscosity / f.density);
+  if (two_phase_) nu_max = std::max(nu_max, interface_viscous_diffusivity());
   std::pair<double, DtLimit> best{par_.dt_max, DtLimit::Maximum};
   auto consider = [&](double dt, DtLimit why) {
     if (dt < best.first) best = {dt, why};

@@ -153,6 +153,9 @@ class FlowSolver {
   double viscous_power() const;
   /// sum over component c's unknown faces of w u^2 (no volume factor).
   double face_weighted_square(const Field& u, const Field& w, int c) const;
+  /// The largest mu/rho [m^2/s] of the explicit viscous term at the faces near the interface,
+  /// from its actual face density and cell and edge viscosities (see the .cpp).
+  double interface_viscous_diffusivity() const;
   /// body_force_ = sum of the sources at time t with face density rho.
   void sum_force_sources(double t, const FaceField& rho);
 

@@ -19,9 +19,10 @@ using namespace gisim::solver;
 // Before face densities were bounded, a gas face's transported density went negative (an
 // undershoot of 0.1% of the jump), the matrix became indefinite, PCG stopped after one
 // iteration at relative residual 1.6 and the velocity blew up: `gisim run` of this case
-// stopped at step 405 (|u| = 104.6 > limits.max_velocity = 100), at 64^3 at step 288. Whether
-// a given step's undershoot reaches zero depends on the step sizes, so the test counts the
-// undershoots the bound caught (without it there are none to count) besides the solves.
+// stopped at step 405 (|u| = 104.6 > limits.max_velocity = 100), at 64^3 at step 288. The
+// undershoots came from an explicit viscous instability at the interface faces (a gas density
+// beside liquid viscosities), which the viscous time-step bound now takes into account; the
+// density bound stays as the guarantee that the matrix is definite.
 TEST(DensityRatio1000, RisingBubbleRunsWithEveryPressureSolveConverged) {
   nlohmann::json j = core::load_json(std::string(GISIM_DATA_DIR) + "/cases/rising_bubble.json");
   j["grid"]["cells"] = {32, 32, 32};
@@ -31,23 +32,28 @@ TEST(DensityRatio1000, RisingBubbleRunsWithEveryPressureSolveConverged) {
   set_initial_state(c, solver);
   const Diagnostics d0 = solver.diagnostics();
   long steps = 0, unconverged = 0, bounded = 0;
-  double worst_residual = 0;
+  double worst_residual = 0, fastest = 0;
   while (solver.state().time < 0.5 - 1e-12) {
     const StepReport r = solver.step(solver.compute_dt(0.5 - solver.state().time).first);
     ++steps;
     bounded += r.bounded_density_faces;
     worst_residual = std::max(worst_residual, r.poisson.relative_residual);
     unconverged += !(r.poisson.relative_residual <= c.flow.poisson_tolerance);
+    fastest = std::max(fastest, solver.diagnostics().max_speed);
   }
   const Diagnostics d = solver.diagnostics();
   const double rise = d.phases[0].centroid[1] - d0.phases[0].centroid[1];
   const double volume_change = d.phases[0].volume / d0.phases[0].volume - 1;
   std::printf(
       "rising bubble 32^3 to t = 0.5: %ld steps, worst relative residual %.3g, centroid y %.4f (rise %.4f), "
-      "gas volume change %.3f%%, max |u| at the end %.3g, %ld bounded face densities\n",
-      steps, worst_residual, d.phases[0].centroid[1], rise, 100 * volume_change, d.max_speed, bounded);
+      "gas volume change %.3f%%, max |u| at the end %.3g, over the run %.3g, %ld bounded face densities\n",
+      steps, worst_residual, d.phases[0].centroid[1], rise, 100 * volume_change, d.max_speed, fastest, bounded);
   EXPECT_EQ(unconverged, 0);
-  EXPECT_GT(bounded, 0) << "the transported density never left the fluids' range: the case no longer tests the bound";
+  // No spurious velocities: the bubble rises at about 0.4 and the liquid around it moves at
+  // about 1 at most. With the viscous bound of the phases alone (h^2 / (6 nu_gas), 2.9x the
+  // step of the interface faces' bound) the speed grew twofold per step from t = 0.055 and
+  // reached 45 m/s, with undershooting face densities.
+  EXPECT_LT(fastest, 1.5);
   EXPECT_LE(worst_residual, c.flow.poisson_tolerance);
   // The bubble rises as in Basilisk, whose centroid is at y = 0.0284 (64^3) and 0.0303 (128^3)
   // at t = 0.5, from -0.1: within 0.01 of those, 8% of the rise.
