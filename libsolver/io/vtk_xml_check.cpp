@@ -82,18 +82,19 @@ void VtkErrorText::Execute(vtkObject*, unsigned long, void* data) {
   text = t.empty() ? "VTK reported an error" : t;
 }
 
-std::string read_checked_vtk_xml(const std::string& path, const std::string& type,
-                                 const std::vector<std::string>& counts, long long min_count) {
+std::string read_whole_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) refuse(path, "file does not exist or is not a regular file");
-  std::string content;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) refuse(path, "cannot read the file");
-    content = text.str();
-  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) refuse(path, "cannot read the file");
+  return text.str();
+}
+
+std::string read_checked_vtk_xml(const std::string& path, const std::string& type,
+                                 const std::vector<std::string>& counts, long long min_count) {
+  const std::string content = read_whole_file(path);
   vtkNew<vtkXMLDataParser> parser;
   vtkNew<VtkErrorText> errors;
   parser->AddObserver(vtkCommand::ErrorEvent, errors);

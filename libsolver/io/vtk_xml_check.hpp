@@ -11,6 +11,10 @@
 
 namespace gisim::solver {
 
+/// The bytes of the regular file `path`. Throws core::InputError "PATH: ..." when it is missing,
+/// not a regular file or cannot be read.
+std::string read_whole_file(const std::string& path);
+
 /// Reads `path` whole and checks it: a VTK XML file of `type` ("UnstructuredGrid", "PolyData",
 /// "ImageData") with one Piece holding PointData and CellData elements, each attribute of
 /// `counts` ("NumberOfPoints", ...) a whole number in [min_count, 10^8], numeric arrays only,

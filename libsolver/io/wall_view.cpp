@@ -61,14 +61,7 @@ bool parse_finite(const std::string& s, double& v) {
 std::vector<StructureFrameFile> read_series_index(const std::string& pvd, const std::string& what) {
   std::error_code ec;
   if (!fs::is_regular_file(pvd, ec)) refuse(pvd, "cannot read the file (a run writes it with its first " + what + ")");
-  std::string text;
-  {
-    std::ifstream in(pvd, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (!in) refuse(pvd, "cannot read the file");
-    text = s.str();
-  }
+  const std::string text = read_whole_file(pvd);
   // By hand, not with std::regex: libstdc++'s matcher recurses per character and overflows
   // the stack on a long line.
   auto attribute = [&](const std::string& tag, const std::string& name, std::string& value) {

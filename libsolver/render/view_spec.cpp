@@ -50,18 +50,23 @@ void read_camera(JsonReader r, CameraSpec& c) {
   r.finish();
 }
 
+// A place given as "centre" or as coordinates: true when `key` is absent or "centre" (marked
+// read), false when the caller is to read the coordinates; any other string is refused.
+bool is_centre(JsonReader& r, const std::string& key, const std::string& allowed) {
+  if (!r.has(key)) return true;
+  const auto& v = r.source().at(key);
+  if (!v.is_string()) return false;
+  if (v.get<std::string>() != "centre") r.fail(key, allowed);
+  r.value(key);
+  return true;
+}
+
 void read_clip(JsonReader r, ClipSpec& c) {
   c.enabled = r.boolean("enabled", true);
   if (r.has("normal")) c.normal = r.direction("normal");
-  if (r.has("origin")) {
-    const auto& o = r.source().at("origin");
-    if (o.is_string()) {
-      if (o.get<std::string>() != "centre") r.fail("origin", "\"centre\" (of the scene) or [x, y, z] in m");
-    } else {
-      c.origin_at_centre = false;
-      c.origin = r.vector3("origin", core::between(-1e3, 1e3, "m"));
-    }
-    r.value("origin");
+  if (!is_centre(r, "origin", "\"centre\" (of the scene) or [x, y, z] in m")) {
+    c.origin_at_centre = false;
+    c.origin = r.vector3("origin", core::between(-1e3, 1e3, "m"));
   }
   r.finish();
 }
@@ -69,15 +74,9 @@ void read_clip(JsonReader r, ClipSpec& c) {
 void read_slice(JsonReader r, SliceLayer& s) {
   s.enabled = r.boolean("enabled", true);
   s.axis = read_axis(r, "axis", s.axis);
-  if (r.has("position")) {
-    const auto& p = r.source().at("position");
-    if (p.is_string()) {
-      if (p.get<std::string>() != "centre") r.fail("position", "\"centre\" (of the fluid box) or a coordinate in m");
-    } else {
-      s.at_centre = false;
-      s.position = r.number("position", core::between(-1e3, 1e3, "m"));
-    }
-    r.value("position");
+  if (!is_centre(r, "position", "\"centre\" (of the fluid box) or a coordinate in m")) {
+    s.at_centre = false;
+    s.position = r.number("position", core::between(-1e3, 1e3, "m"));
   }
   s.field = r.choice("field", s.field, slice_fields());
   s.range = read_range(r, "range", s.field == "speed" ? "m/s" : s.field == "density" ? "kg/m^3" : "SI");

@@ -428,6 +428,12 @@ TEST(Views, BadValuesAreRefusedNamingFileFieldAndWhatIsAllowed) {
   EXPECT_NE(message(R"({"views": [{"name": "a", "camera": {"direction": [0, 0, 1], "view_up": [0, 0, 1]}}]})")
                 .find("view_up"),
             std::string::npos);
+  EXPECT_NE(message(R"({"views": [{"name": "a", "clip": {"origin": "middle"}}]})").find("views[0].clip.origin"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"views": [{"name": "a", "slice": {"position": "middle"}}]})").find("views[0].slice.position"),
+            std::string::npos);
+  EXPECT_EQ(message(R"({"views": [{"name": "a", "clip": {"origin": "centre"}, "slice": {"position": 0.01}}]})"),
+            "(accepted)");
   EXPECT_EQ(read_view_file(GISIM_DATA_DIR "/views/peristalsis.json").size(), 3u);
 }
 
