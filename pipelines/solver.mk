@@ -2,6 +2,9 @@
 #   make -C pipelines fluid-example   the two-fluid example (heavy bolus drop) into $(RESULTS)/fluid/bolus_drop,
 #                                     its 3D pictures and movies (gisim render) into .../bolus_drop/render
 #   make -C pipelines bench-fluid     throughput of a 3D two-phase problem (density ratio 1000)
+#   make -C pipelines bench-peer      the 3D rising bubble of Basilisk's test suite (ratio 1000, no surface
+#                                     tension) at 64^3 and 128^3 on 1 and 2 threads, to t = 1 s: the figures
+#                                     to set beside Basilisk's (README, "Two phases at air/water contrast")
 #   make -C pipelines bench-render    gisim render's cost: seconds per picture, movie encoding, peak
 #                                     memory, on the bolus drop and on each Example 1 run present
 # bench-fluid runs data/cases/bench_fluid_{64,128}.json (water drop and wavy water layer in
@@ -51,4 +54,19 @@ bench-fluid: $(BIN)/gisim
 	    --out $(FLUID_BENCH)/$${n}_$${t}threads 2>&1 | grep -E '^\[gisim\]|wall'; \
 	done; done
 
-BENCH_TARGETS += bench-fluid bench-render
+# Each run's line comes from pipelines/bubble_summary.sh (run_summary.json and diagnostics.csv).
+# BUBBLE_GRIDS and BUBBLE_THREADS narrow it (the 128^3 runs take 10-20 min each on 2 cores).
+PEER_BENCH     := $(RESULTS)/bench/peer
+BUBBLE_GRIDS   ?= 64 128
+BUBBLE_THREADS ?= 1 2
+bench-peer: $(BIN)/gisim
+	@for n in $(BUBBLE_GRIDS); do for t in $(BUBBLE_THREADS); do \
+	  case $$n in 64) case_file=$(DATA)/cases/rising_bubble.json;; *) case_file=$(DATA)/cases/rising_bubble_$$n.json;; esac; \
+	  echo "bench-peer: rising bubble, $${n}^3 cells, $$t thread(s), to t = 1 s"; \
+	  $(TIMEIT) $(BIN)/gisim run $$case_file --quiet --no-fields --threads $$t \
+	    --out $(PEER_BENCH)/$${n}_$${t}threads 2>&1 | grep -E '^\[gisim\]|wall' || exit 1; \
+	  sh $(REPO)/pipelines/bubble_summary.sh $(PEER_BENCH)/$${n}_$${t}threads || exit 1; \
+	done; done
+
+.PHONY: bench-peer
+BENCH_TARGETS += bench-fluid bench-render bench-peer

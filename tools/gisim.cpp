@@ -314,17 +314,22 @@ int gisim_main(int argc, char** argv) {
   // 5. Report throughput of the time loop, its time shares, and memory.
   const double cells = double(g.cell_count());
   const double loop = std::max(s.wall_seconds - s.setup_seconds, 1e-12);
-  const double other = loop - s.times.advection - s.times.level_set - s.times.pressure - s.output_seconds;
+  const double other =
+      loop - s.times.advection - s.times.level_set - s.times.pressure - s.times.viscous - s.output_seconds;
   std::fprintf(stderr,
                "[gisim] done: %ld steps to t = %.6g s; wall %.2f s = setup %.2f s + time loop %.2f s; threads %d\n"
                "[gisim] time loop: %.3g cell-steps/s; shares: advection %.1f%%, level set %.1f%%, pressure %.1f%%, "
+               "viscous %.1f%%, "
                "output %.1f%%, other (dt, diagnostics, checks) %.1f%%\n"
-               "[gisim] poisson iterations/step %.1f; peak memory %.0f bytes/cell; checkpoint %s\n",
+               "[gisim] poisson iterations/step %.1f; implicit viscous steps %ld (%.1f iterations each); peak memory "
+               "%.0f bytes/cell; checkpoint %s\n",
                s.steps, s.final_time, s.wall_seconds, s.setup_seconds, loop, omp_get_max_threads(),
                cells * double(s.steps) / loop, 100 * s.times.advection / loop, 100 * s.times.level_set / loop,
-               100 * s.times.pressure / loop, 100 * s.output_seconds / loop, 100 * other / loop,
-               s.steps ? double(s.poisson_iterations) / double(s.steps) : 0.0, peak_rss_bytes() / cells,
-               s.last_checkpoint.c_str());
+               100 * s.times.pressure / loop, 100 * s.times.viscous / loop, 100 * s.output_seconds / loop,
+               100 * other / loop, s.steps ? double(s.poisson_iterations) / double(s.steps) : 0.0,
+               s.implicit_viscous_steps,
+               s.implicit_viscous_steps ? double(s.viscous_iterations) / double(s.implicit_viscous_steps) : 0.0,
+               peak_rss_bytes() / cells, s.last_checkpoint.c_str());
   if (s.stopped_by_signal) return 128 + s.stopped_by_signal;
   return 0;
 }

@@ -346,6 +346,14 @@ Case parse_case(const json& j, const std::string& source) {
   f.reinit_interval = int(ls.integer("reinit_interval", f.reinit_interval, 0, 1000000));
   f.interface_half_width_cells =
       ls.number("interface_half_width_cells", f.interface_half_width_cells, between(0.5, 10));
+  // On by default where no boundary lets a phase in or out (then its volume is a constant of
+  // the flow); "none" keeps the level set's own volume drift.
+  bool open_boundary = false;
+  for (const auto& direction : f.boundaries.side)
+    for (const BoundaryFace& b : direction)
+      open_boundary = open_boundary || b.kind == BoundaryKind::Inflow || b.kind == BoundaryKind::Outflow;
+  f.conserve_inside_volume =
+      ls.choice("volume_correction", open_boundary ? "none" : "global", {"global", "none"}) == "global";
   ls.finish();
 
   JsonReader pr = root.object_or_empty("pressure");
@@ -353,6 +361,17 @@ Case parse_case(const json& j, const std::string& source) {
   f.poisson_max_iterations = int(pr.integer("max_iterations", f.poisson_max_iterations, 1, 100000));
   f.poisson_max_residual_ratio = pr.number("max_residual_ratio", f.poisson_max_residual_ratio, between(1, 1e12));
   pr.finish();
+
+  JsonReader vs = root.object_or_empty("viscous");
+  const std::string scheme =
+      vs.choice("scheme", to_string(f.viscous_scheme), {"explicit", "backward_euler", "crank_nicolson"});
+  f.viscous_scheme = scheme == "explicit"         ? ViscousScheme::Explicit
+                     : scheme == "crank_nicolson" ? ViscousScheme::CrankNicolson
+                                                  : ViscousScheme::BackwardEuler;
+  f.viscous_tolerance = vs.number("tolerance", f.viscous_tolerance, between(1e-14, 1e-2));
+  f.viscous_max_iterations = int(vs.integer("max_iterations", f.viscous_max_iterations, 1, 100000));
+  f.viscous_max_residual_ratio = vs.number("max_residual_ratio", f.viscous_max_residual_ratio, between(1, 1e12));
+  vs.finish();
 
   JsonReader out = root.object_or_empty("output");
   c.output.interval = out.number("interval", c.output.interval, between(0, 1e9, "s"));
@@ -427,10 +446,15 @@ json to_json(const Case& c) {
     }
   j["time"] = {{"end", c.end_time}, {"cfl", f.cfl}, {"dt_max", f.dt_max}, {"max_steps", c.max_steps}};
   j["level_set"] = {{"reinit_interval", f.reinit_interval},
-                    {"interface_half_width_cells", f.interface_half_width_cells}};
+                    {"interface_half_width_cells", f.interface_half_width_cells},
+                    {"volume_correction", f.conserve_inside_volume ? "global" : "none"}};
   j["pressure"] = {{"tolerance", f.poisson_tolerance},
                    {"max_iterations", f.poisson_max_iterations},
                    {"max_residual_ratio", f.poisson_max_residual_ratio}};
+  j["viscous"] = {{"scheme", to_string(f.viscous_scheme)},
+                  {"tolerance", f.viscous_tolerance},
+                  {"max_iterations", f.viscous_max_iterations},
+                  {"max_residual_ratio", f.viscous_max_residual_ratio}};
   j["output"] = {{"interval", c.output.interval},
                  {"checkpoint_steps", c.output.checkpoint_steps},
                  {"checkpoint_seconds", c.output.checkpoint_seconds},

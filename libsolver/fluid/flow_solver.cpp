@@ -32,6 +32,18 @@ std::string to_string(DtLimit limit) {
   return "?";
 }
 
+std::string to_string(ViscousScheme scheme) {
+  switch (scheme) {
+    case ViscousScheme::Explicit:
+      return "explicit";
+    case ViscousScheme::BackwardEuler:
+      return "backward_euler";
+    case ViscousScheme::CrankNicolson:
+      return "crank_nicolson";
+  }
+  return "?";
+}
+
 namespace {
 
 // Applies body(index) to every stored entry, threaded.
@@ -78,6 +90,8 @@ FlowSolver::FlowSolver(const FlowParameters& parameters)
   state_.pressure_increment = make_field(g);
   for (Field* f : {&phi0_, &phi_rhs_, &mu_, &div_, &flux_a_, &flux_b_, &diagnostic_mu_}) *f = make_field(g);
   poisson_ = std::make_unique<PoissonSolver>(g, par_.boundaries);
+  if (par_.viscous_scheme != ViscousScheme::Explicit)
+    viscous_solver_ = std::make_unique<ImplicitViscousSolver>(g, par_.boundaries, unknowns_);
 }
 
 FlowSolver::~FlowSolver() = default;
@@ -160,6 +174,13 @@ double FlowSolver::interface_viscous_diffusivity() const {
   return nu;
 }
 
+double FlowSolver::explicit_viscous_dt() const {
+  double nu_max = 0;
+  for (const auto& f : par_.fluids) nu_max = std::max(nu_max, f.viscosity / f.density);
+  if (two_phase_) nu_max = std::max(nu_max, interface_viscous_diffusivity());
+  return nu_max > 0 ? par_.cfl * par_.grid.h * par_.grid.h / (6 * nu_max) : HUGE_VAL;
+}
+
 std::pair<double, DtLimit> FlowSolver::compute_dt(double t_end) const {
   const Grid& g = par_.grid;
   double speed_sum = 0;
@@ -173,15 +194,12 @@ std::pair<double, DtLimit> FlowSolver::compute_dt(double t_end) const {
         for (int i = b.lo[0]; i < b.hi[0]; ++i) m = std::max(m, std::abs(u[g.index(i, j, k)]));
     speed_sum += m;
   }
-  double nu_max = 0;
-  for (const auto& f : par_.fluids) nu_max = std::max(nu_max, f.viscosity / f.density);
-  if (two_phase_) nu_max = std::max(nu_max, interface_viscous_diffusivity());
   std::pair<double, DtLimit> best{par_.dt_max, DtLimit::Maximum};
   auto consider = [&](double dt, DtLimit why) {
     if (dt < best.first) best = {dt, why};
   };
   if (speed_sum > 0) consider(par_.cfl * g.h / speed_sum, DtLimit::Advection);
-  if (nu_max > 0) consider(par_.cfl * g.h * g.h / (6 * nu_max), DtLimit::Viscous);
+  if (par_.viscous_scheme == ViscousScheme::Explicit) consider(explicit_viscous_dt(), DtLimit::Viscous);
   const double gmag = par_.gravity.norm();
   if (gmag > 0) consider(par_.cfl * std::sqrt(g.h / gmag), DtLimit::Gravity);
   const double remaining = t_end - state_.time;
@@ -263,6 +281,9 @@ StepReport FlowSolver::step(double dt) {
     clock = now;
   };
 
+  const bool conserve = two_phase_ && par_.conserve_inside_volume;
+  const double eps = par_.interface_half_width_cells * g.h;
+  if (conserve && s.inside_volume_target < 0) s.inside_volume_target = phase_measures(g, s.level_set, eps)[0].volume;
   face_density(s.level_set, rho0_);
   for (int c = 0; c < 3; ++c) {
     rho_.c[c] = rho0_.c[c];
@@ -282,6 +303,7 @@ StepReport FlowSolver::step(double dt) {
   bool varying_force = false;
   for (const ForceSource* f : force_sources_) varying_force = varying_force || f->varies_within_step();
   std::atomic<long> bounded{0};
+  report.viscous_implicit = viscous_solver_ && dt > explicit_viscous_dt();
   for (int stage = 0; stage < 3; ++stage) {
     const double e = extrapolate ? extrapolation[stage] : 0.0;
     for (int c = 0; c < 3; ++c) {
@@ -294,7 +316,7 @@ StepReport FlowSolver::step(double dt) {
     cell_viscosity(s.level_set, mu_);
     convective_rhs(g, unknowns_, advect_, rho_, u_stage_, flux_a_, flux_b_, rhs_rho_, rhs_m_);
     if (stage == 0) report.advection_power = face_inner_product(s.velocity, rhs_m_) * g.cell_volume();
-    add_viscous_force(g, unknowns_, u_stage_, mu_, rhs_m_);
+    if (!report.viscous_implicit) add_viscous_force(g, unknowns_, u_stage_, mu_, rhs_m_);
     const double inv_h = 1.0 / g.h;
     const double w_old = alpha[stage], w_new = 1 - alpha[stage];
     for (int c = 0; c < 3; ++c) {
@@ -315,17 +337,23 @@ StepReport FlowSolver::step(double dt) {
         // on the staggered cells, and CUI is bounded only below its CFL limit): at a ratio of
         // 1000 an undershoot of 0.1% of the jump made a gas face's density negative, the
         // pressure matrix indefinite and PCG break down (rising bubble, 64^3, step 288). The
-        // bounded density goes on; the velocity stays the transported pair's m / rho (of either
-        // sign: both carry the same flux), which keeps a uniform stream uniform, except where
-        // that density is within half the lighter fluid's of zero and m / rho is noise.
+        // bounded density goes on.
         const double transported = w_old * rho0[i] + w_new * (rho[i] + dt * rr[i]);
         const double rho_next = std::clamp(transported, density_bounds_[0], density_bounds_[1]);
         // Counted beyond round-off (1e-9 of the heavier density), where the bound changes the physics.
         if (std::abs(rho_next - transported) > density_round_off_)
           bounded.fetch_add(1, std::memory_order_relaxed);  // rare: no contention
-        const double m_next = w_old * rho0[i] * un[i] + w_new * (rho[i] * u[i] + dt * force);
+        // The velocity: with u_ref the density-weighted mean of the stage's old velocities,
+        //   m_next = u_ref transported + w_new dt (force - u_ref rr),
+        // so m_next / transported = u_ref + w_new dt (force - u_ref rr) / transported. Dividing
+        // the increment by the bounded density instead is the same where nothing was bounded,
+        // and where something was it keeps a uniform stream exactly uniform (force = U rr
+        // there); m_next / rho_next did not: a bubble carried at ratio 1000 across a periodic
+        // box made 0.2% spurious velocities from the 200 faces a step it bounded.
+        const double old_mass = w_old * rho0[i] + w_new * rho[i];
+        const double u_ref = (w_old * rho0[i] * un[i] + w_new * rho[i] * u[i]) / old_mass;
         rho[i] = rho_next;
-        u[i] = m_next / (std::abs(transported) >= 0.5 * density_bounds_[0] ? transported : rho_next);
+        u[i] = u_ref + w_new * dt * (force - u_ref * rr[i]) / rho_next;
       });
     }
     fill_face_scalar_ghosts(g, bc, rho_);
@@ -342,6 +370,8 @@ StepReport FlowSolver::step(double dt) {
   }
 
   report.bounded_density_faces = bounded.load();
+  if (report.viscous_implicit) implicit_viscous_step(dt, report);
+  lap(times_.viscous);
 
   // Projection: div(dt/rho grad q) = div u*, u = u* - dt/rho grad q, p += q.
   const double inv_h = 1.0 / g.h;
@@ -390,6 +420,7 @@ StepReport FlowSolver::step(double dt) {
     reinitialise_level_set();
     report.reinitialised = true;
   }
+  if (conserve) report.level_set_shift = correct_inside_volume(g, s.level_set, eps, s.inside_volume_target);
   lap(times_.level_set);
   try {
     check_state("after projection");
@@ -405,6 +436,47 @@ StepReport FlowSolver::step(double dt) {
   }
   report.max_divergence = max_divergence(s.velocity);
   return report;
+}
+
+void FlowSolver::implicit_viscous_step(double dt, StepReport& report) {
+  const Grid& g = par_.grid;
+  const double theta = par_.viscous_scheme == ViscousScheme::CrankNicolson ? 0.5 : 1.0;
+  cell_viscosity(state_.level_set, mu_);  // phi^{n+1}
+  // b = rho^{n+1} u** + (1 - theta) dt L(u^n) in rhs_m_; advect_ is free once the stages are done.
+  for (int c = 0; c < 3; ++c) {
+    double* b = rhs_m_.c[c].data();
+    double* explicit_part = advect_.c[c].data();
+    const double* rho = rho_.c[c].data();
+    const double* u = u_stage_.c[c].data();
+    for_each_face(g, unknowns_[c], [&](int, int, int, std::ptrdiff_t f) {
+      b[f] = rho[f] * u[f];
+      explicit_part[f] = 0;
+    });
+  }
+  if (theta < 1) {
+    add_viscous_force(g, unknowns_, state_.velocity, mu_, advect_);
+    for (int c = 0; c < 3; ++c) {
+      double* b = rhs_m_.c[c].data();
+      const double* explicit_part = advect_.c[c].data();
+      for_each_face(g, unknowns_[c],
+                    [&](int, int, int, std::ptrdiff_t f) { b[f] += (1 - theta) * dt * explicit_part[f]; });
+    }
+  }
+  try {
+    report.viscous = viscous_solver_->solve(rho_, mu_, theta * dt, rhs_m_, u_stage_, par_.viscous_tolerance,
+                                            par_.viscous_max_iterations);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("step " + std::to_string(state_.step + 1) + ": " + e.what());
+  }
+  if (report.viscous.relative_residual > par_.viscous_max_residual_ratio * par_.viscous_tolerance) {
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "step %ld: the implicit viscous solve ended at relative residual %.3g after %d iterations, "
+                  "above %.3g x viscous.tolerance %.3g (raise viscous.max_iterations or use scheme explicit)",
+                  state_.step + 1, report.viscous.relative_residual, report.viscous.iterations,
+                  par_.viscous_max_residual_ratio, par_.viscous_tolerance);
+    throw std::runtime_error(text);
+  }
 }
 
 PoissonStats FlowSolver::initialise_pressure() {

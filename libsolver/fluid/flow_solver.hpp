@@ -11,12 +11,20 @@
 //     u^n + r/2 (u^n - u^{n-1}) at t^n, t^{n+1}, t^{n+1/2}, r = dt/dt_prev) so mass and momentum share the
 //     mass flux (consistent transport); viscous stress, rho g, f and the lagged
 //     pressure gradient -grad p^{n-1/2} enter every stage;
+//  2b. where the explicit viscous bound would be smaller than the step, the viscous stress is
+//     taken out of the stages and applied implicitly instead (ImplicitViscousSolver):
+//     rho^{n+1} u* - theta dt L(u*) = rho^{n+1} u** + (1 - theta) dt L(u^n), L the stress
+//     divergence with mu from phi^{n+1}, theta = 1 (backward Euler) or 1/2 (Crank-Nicolson);
 //  3. incremental projection with coefficient 1/rho^{n+1} (hypre PCG + PFMG):
 //     p^{n+1/2} = p^{n-1/2} + q;
-//  4. every N steps phi is reinitialised to a signed distance.
+//  4. every N steps phi is reinitialised to a signed distance;
+//  5. with conserve_inside_volume, phi is shifted by a constant that restores the inside phase's
+//     volume to its value at the first step (correct_inside_volume): the level set's advection
+//     and reinitialisation lose or gain volume (-0.27% for the 64^3 rising bubble to t = 1,
+//     +6% for a 3-cell drop reinitialised 288 times), a shift keeps the interface's shape.
 // With two identical fluids (e.g. the homogeneous stomach contents of the paper's Example 1)
 // phi changes nothing, so steps 2 and 4 leave it untouched (saves ~10% of a step).
-// Viscosity is explicit, so dt obeys a viscous limit; see compute_dt().
+// With viscous scheme "explicit" dt obeys a viscous limit; see compute_dt().
 #include <Eigen/Core>
 #include <array>
 #include <memory>
@@ -25,6 +33,7 @@
 
 #include "libsolver/fluid/face_loops.hpp"
 #include "libsolver/fluid/force_source.hpp"
+#include "libsolver/fluid/implicit_viscosity.hpp"
 #include "libsolver/grid/boundary.hpp"
 #include "libsolver/grid/grid.hpp"
 #include "libsolver/levelset/levelset.hpp"
@@ -37,6 +46,12 @@ struct FluidProperties {
   double viscosity = 1e-3;  ///< dynamic viscosity [Pa s]
 };
 
+/// How the viscous stress advances in time. The implicit schemes are used for the steps whose
+/// dt exceeds the explicit viscous bound, and the explicit stages for the others.
+enum class ViscousScheme { Explicit, BackwardEuler, CrankNicolson };
+/// Case-file spelling ("explicit", "backward_euler", "crank_nicolson").
+std::string to_string(ViscousScheme scheme);
+
 struct FlowParameters {
   Grid grid;
   Boundaries boundaries;
@@ -46,10 +61,17 @@ struct FlowParameters {
   double dt_max = 1e-2;                                    ///< [s]
   double interface_half_width_cells = 1.5;                 ///< Heaviside half-width in cells
   int reinit_interval = 10;                                ///< steps between reinitialisations (0: never)
+  bool conserve_inside_volume = false;                     ///< step 5 above (the case file's default: on)
   double poisson_tolerance = 1e-9;                         ///< relative residual
   int poisson_max_iterations = 200;
   double poisson_max_residual_ratio = 1e3;  ///< a run stops when a solve ends above this x poisson_tolerance
   double max_velocity = 100;                ///< [m/s] runaway guard
+  /// Backward Euler by default: it damps the stiffest modes (a gas face beside liquid
+  /// viscosities) where Crank-Nicolson would leave them ringing at amplification -1.
+  ViscousScheme viscous_scheme = ViscousScheme::BackwardEuler;
+  double viscous_tolerance = 1e-6;  ///< relative velocity correction (ViscousSolveStats)
+  int viscous_max_iterations = 1000;
+  double viscous_max_residual_ratio = 1e3;  ///< a run stops when a solve ends above this x viscous_tolerance
 };
 
 /// Which bound set the time step.
@@ -68,6 +90,9 @@ struct StepReport {
   /// Face updates (faces x Runge-Kutta stages) whose transported density left the two fluids'
   /// range by more than 1e-9 of the heavier density and was brought back to its nearer end.
   long bounded_density_faces = 0;
+  bool viscous_implicit = false;  ///< the viscous stress went through the implicit solve
+  ViscousSolveStats viscous;      ///< that solve (zeros for an explicit step)
+  double level_set_shift = 0;     ///< [m] the volume correction's shift of phi (0 without one)
 };
 
 struct Diagnostics {
@@ -82,7 +107,7 @@ struct Diagnostics {
 
 /// Seconds spent in each part of step() since construction.
 struct PhaseTimes {
-  double advection = 0, level_set = 0, pressure = 0;
+  double advection = 0, level_set = 0, pressure = 0, viscous = 0;
 };
 
 /// Complete restartable state (what a checkpoint stores).
@@ -94,6 +119,8 @@ struct FlowState {
   FaceField velocity, previous_velocity;
   Field pressure, level_set;
   Field pressure_increment;  ///< last projection's q [Pa]: the next solve's first guess
+  /// [m^3] the inside phase's volume the correction keeps; < 0 until the first corrected step.
+  double inside_volume_target = -1;
 };
 
 class FlowSolver {
@@ -120,8 +147,12 @@ class FlowSolver {
   /// The summed force density [N/m^3] of the last step (or pressure initialisation).
   const FaceField& body_force() const { return body_force_; }
 
-  /// Largest stable step [s] and the bound that set it, clamped to reach t_end.
+  /// Largest stable step [s] and the bound that set it, clamped to reach t_end. With an
+  /// implicit viscous scheme the viscous bound is not among them.
   std::pair<double, DtLimit> compute_dt(double t_end) const;
+  /// The explicit viscous bound cfl h^2 / (6 nu) [s], nu the largest of the fluids' and of the
+  /// interface faces' (interface_viscous_diffusivity); infinite without viscosity.
+  double explicit_viscous_dt() const;
 
   /// Advances by dt [s]. Throws std::runtime_error naming the step and quantity when
   /// the state becomes non-finite or faster than max_velocity.
@@ -156,6 +187,9 @@ class FlowSolver {
   /// The largest mu/rho [m^2/s] of the explicit viscous term at the faces near the interface,
   /// from its actual face density and cell and edge viscosities (see the .cpp).
   double interface_viscous_diffusivity() const;
+  /// Replaces u** (u_stage_) by the solution of the implicit viscous step of step() (see the
+  /// top of this file); throws past viscous_max_residual_ratio.
+  void implicit_viscous_step(double dt, StepReport& report);
   /// body_force_ = sum of the sources at time t with face density rho.
   void sum_force_sources(double t, const FaceField& rho);
 
@@ -175,6 +209,7 @@ class FlowSolver {
   mutable FaceField viscous_force_;
   mutable Field diagnostic_mu_;
   std::unique_ptr<PoissonSolver> poisson_;
+  std::unique_ptr<ImplicitViscousSolver> viscous_solver_;
   PhaseTimes times_;
 };
 

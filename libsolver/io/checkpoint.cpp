@@ -15,7 +15,9 @@
 namespace gisim::solver {
 
 namespace {
-const char kMagic[8] = {'G', 'I', 'S', 'I', 'M', 'C', 'K', '2'};
+// Format 3 added the inside phase's volume target (level_set.volume_correction).
+const char kMagic[8] = {'G', 'I', 'S', 'I', 'M', 'C', 'K', '3'};
+const char kOlderMagic[8] = {'G', 'I', 'S', 'I', 'M', 'C', 'K', '2'};
 
 struct Header {
   char magic[8];
@@ -25,6 +27,7 @@ struct Header {
   std::int64_t step;
   std::int32_t has_previous_velocity;
   double previous_dt;
+  double inside_volume_target;
   std::int64_t values_per_field;
 };
 }  // namespace
@@ -41,6 +44,7 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowState
   hd.step = s.step;
   hd.has_previous_velocity = s.has_previous_velocity;
   hd.previous_dt = s.previous_dt;
+  hd.inside_volume_target = s.inside_volume_target;
   hd.values_per_field = std::int64_t(grid.size());
   core::write_atomically(
       path,
@@ -63,6 +67,8 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
   if (!in) throw std::runtime_error(path + ": cannot open checkpoint");
   Header hd{};
   in.read(reinterpret_cast<char*>(&hd), sizeof hd);
+  if (in && std::memcmp(hd.magic, kOlderMagic, 8) == 0)
+    throw std::runtime_error(path + ": a checkpoint of format 2, written by an older gisim; this gisim reads format 3");
   if (!in || std::memcmp(hd.magic, kMagic, 8) != 0) throw std::runtime_error(path + ": not a gisim checkpoint");
   for (int d = 0; d < 3; ++d)
     if (hd.n[d] != grid.n[d] || hd.lower[d] != grid.lower[d] || hd.h != grid.h)
@@ -70,12 +76,13 @@ void read_checkpoint(const std::string& path, const Grid& grid, FlowState& s) {
                                "x" + std::to_string(hd.n[2]) + ") does not match the case grid");
   if (hd.values_per_field != std::int64_t(grid.size()))
     throw std::runtime_error(path + ": checkpoint field size mismatch");
-  if (!std::isfinite(hd.time) || !std::isfinite(hd.previous_dt))
-    throw std::runtime_error(path + ": checkpoint time or previous time step is not finite");
+  if (!std::isfinite(hd.time) || !std::isfinite(hd.previous_dt) || !std::isfinite(hd.inside_volume_target))
+    throw std::runtime_error(path + ": checkpoint time, previous time step or volume target is not finite");
   s.time = hd.time;
   s.step = hd.step;
   s.has_previous_velocity = hd.has_previous_velocity != 0;
   s.previous_dt = hd.previous_dt;
+  s.inside_volume_target = hd.inside_volume_target;
   // A NaN restored into the state would only surface steps later as a diverged solve.
   auto get = [&](Field& f, const char* name) {
     f.resize(grid.size());

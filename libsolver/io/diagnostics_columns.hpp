@@ -34,8 +34,17 @@ inline constexpr Name outside_centroid[3] = {
 inline constexpr Name poisson_iterations{"poisson_iterations", ""};
 inline constexpr Name poisson_residual{"poisson_relative_residual", "1"};
 inline constexpr Name poisson_converged{"poisson_converged", ""};  ///< 1: residual <= pressure.tolerance
+/// Iterations of the PCG + SMG retry of a first solve that ended above the tolerance (0: none).
+inline constexpr Name poisson_retry_iterations{"poisson_retry_iterations", ""};
 /// Face updates of the step whose transported density left the fluids' range and was bounded.
 inline constexpr Name bounded_density_faces{"bounded_density_faces", ""};
+/// 1 where the step's viscous stress went through the implicit solve, its iterations and
+/// relative residual (ViscousSolveStats; 0 for an explicit step).
+inline constexpr Name viscous_implicit{"viscous_implicit", ""};
+inline constexpr Name viscous_iterations{"viscous_iterations", ""};
+inline constexpr Name viscous_residual{"viscous_relative_residual", "1"};
+/// The volume correction's uniform shift of the level set this step (0 without one).
+inline constexpr Name level_set_shift{"level_set_shift_m", "m"};
 inline constexpr Name wall{"wall_s", "s"};
 
 // diagnostics.csv, an immersed structure's part.

@@ -179,4 +179,29 @@ std::array<PhaseMeasure, 2> phase_measures(const Grid& grid, const Field& phi, d
   return out;
 }
 
+double correct_inside_volume(const Grid& grid, Field& phi, double eps, double target_volume) {
+  const double dv = grid.cell_volume();
+  double shift = 0;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    double volume = 0, slope = 0;
+#pragma omp parallel for schedule(static) reduction(+ : volume, slope) if (grid.threaded())
+    for (int k = 0; k < grid.n[2]; ++k)
+      for (int j = 0; j < grid.n[1]; ++j)
+        for (int i = 0; i < grid.n[0]; ++i) {
+          const double x = phi[grid.index(i, j, k)] + shift;
+          volume += (1 - smoothed_heaviside(x, eps)) * dv;
+          if (std::abs(x) < eps) slope += 0.5 / eps * (1 + std::cos(M_PI * x / eps)) * dv;
+        }
+    const double excess = volume - target_volume;
+    if (std::abs(excess) <= 1e-13 * target_volume || slope <= 0) break;
+    shift += excess / slope;
+  }
+  if (shift != 0) {
+    const std::ptrdiff_t n = std::ptrdiff_t(grid.size());
+#pragma omp parallel for schedule(static) if (grid.threaded())
+    for (std::ptrdiff_t i = 0; i < n; ++i) phi[i] += shift;
+  }
+  return shift;
+}
+
 }  // namespace gisim::solver

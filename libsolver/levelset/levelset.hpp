@@ -39,4 +39,11 @@ struct PhaseMeasure {
 /// indicator, and of the outside phase using H_eps(phi).
 std::array<PhaseMeasure, 2> phase_measures(const Grid& grid, const Field& phi, double eps);
 
+/// Shifts phi [m] by one constant s (every stored entry, ghosts included, so their fills stay
+/// valid) such that the inside volume of phase_measures equals target_volume [m^3] to 1e-13
+/// of itself (Newton on s, dV/ds = -sum delta_eps(phi + s) h^3). A uniform shift moves the
+/// interface along its normal by s everywhere and keeps |grad phi|: it restores the phase's
+/// volume without changing the interface's shape. Returns s [m] (0 without an interface).
+double correct_inside_volume(const Grid& grid, Field& phi, double eps, double target_volume);
+
 }  // namespace gisim::solver

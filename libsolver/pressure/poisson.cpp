@@ -209,13 +209,18 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
   HYPRE_StructVectorSetBoxValues(m.x, m.lower, m.upper, m.vector_values.data());
   HYPRE_StructVectorAssemble(m.x);
 
-  HYPRE_StructSolver pcg, pfmg;
-  HYPRE_StructPCGCreate(MPI_COMM_SELF, &pcg);
-  HYPRE_StructPCGSetMaxIter(pcg, max_iterations);
-  HYPRE_StructPCGSetTol(pcg, tolerance);
-  HYPRE_StructPCGSetTwoNorm(pcg, 1);
-  HYPRE_StructPCGSetRelChange(pcg, 0);
-  HYPRE_StructPCGSetLogging(pcg, 1);
+  // PCG on ||r||_2 / ||b||_2, shared by both rungs.
+  auto make_pcg = [&] {
+    HYPRE_StructSolver solver;
+    HYPRE_StructPCGCreate(MPI_COMM_SELF, &solver);
+    HYPRE_StructPCGSetMaxIter(solver, max_iterations);
+    HYPRE_StructPCGSetTol(solver, tolerance);
+    HYPRE_StructPCGSetTwoNorm(solver, 1);
+    HYPRE_StructPCGSetRelChange(solver, 0);
+    HYPRE_StructPCGSetLogging(solver, 1);
+    return solver;
+  };
+  HYPRE_StructSolver pcg = make_pcg(), pfmg;
   HYPRE_StructPFMGCreate(MPI_COMM_SELF, &pfmg);
   HYPRE_StructPFMGSetMaxIter(pfmg, 1);
   HYPRE_StructPFMGSetTol(pfmg, 0.0);
@@ -242,6 +247,32 @@ PoissonStats PoissonSolver::solve(const FaceField& beta, const Field& rhs, Field
   HYPRE_StructPFMGDestroy(pfmg);
   HYPRE_StructPCGDestroy(pcg);
   HYPRE_ClearAllErrors();  // a not-converged PCG sets an error flag; the caller inspects stats
+
+  // The stronger rung: PCG preconditioned by SMG, whose plane smoothers solve exactly along
+  // two directions at a time (robust where coefficients jump across thin layers, which PFMG's
+  // point smoothers are not), from PFMG's last iterate. Several times dearer per iteration, so
+  // it is the retry, not the default.
+  if (!(stats.relative_residual <= tolerance)) {
+    stats.first_relative_residual = stats.relative_residual;
+    stats.retried = true;
+    HYPRE_StructSolver smg;
+    pcg = make_pcg();
+    HYPRE_StructSMGCreate(MPI_COMM_SELF, &smg);
+    HYPRE_StructSMGSetMemoryUse(smg, 0);
+    HYPRE_StructSMGSetMaxIter(smg, 1);
+    HYPRE_StructSMGSetTol(smg, 0.0);
+    HYPRE_StructSMGSetZeroGuess(smg);
+    HYPRE_StructSMGSetNumPreRelax(smg, 1);
+    HYPRE_StructSMGSetNumPostRelax(smg, 1);
+    HYPRE_StructPCGSetPrecond(pcg, HYPRE_StructSMGSolve, HYPRE_StructSMGSetup, smg);
+    HYPRE_StructPCGSetup(pcg, m.A, m.b, m.x);
+    HYPRE_StructPCGSolve(pcg, m.A, m.b, m.x);
+    HYPRE_StructPCGGetNumIterations(pcg, &stats.retry_iterations);
+    HYPRE_StructPCGGetFinalRelativeResidualNorm(pcg, &stats.relative_residual);
+    HYPRE_StructSMGDestroy(smg);
+    HYPRE_StructPCGDestroy(pcg);
+    HYPRE_ClearAllErrors();
+  }
 
   HYPRE_StructVectorGetBoxValues(m.x, m.lower, m.upper, m.vector_values.data());
   double q_mean = 0;

@@ -71,29 +71,33 @@ std::vector<PvdEntry> read_pvd(const std::string& path, double t) {
 // Machine-readable cost of the run, for reports and benchmarks.
 void write_run_summary(const std::string& path, const RunSummary& s, const Grid& grid) {
   const double loop = std::max(s.wall_seconds - s.setup_seconds, 1e-12);
-  nlohmann::json j = {{"steps", s.steps},
-                      {"final_step", s.final_step},
-                      {"final_time_s", s.final_time},
-                      {"wall_s", s.wall_seconds},
-                      {"setup_s", s.setup_seconds},
-                      {"threads", omp_get_max_threads()},
-                      {"peak_rss_bytes", s.peak_rss_bytes},
-                      {"cells", grid.cell_count()},
-                      {"cell_steps_per_s", double(grid.cell_count()) * double(s.steps) / loop},
-                      {"structure_nodes", s.structure_nodes},
-                      {"structure_elements", s.structure_elements},
-                      {"poisson_iterations", s.poisson_iterations},
-                      {"failed_pressure_solves", s.failed_pressure_solves},
-                      {"stopped_by_signal", s.stopped_by_signal},
-                      {"seconds",
-                       {{"advection", s.times.advection},
-                        {"level_set", s.times.level_set},
-                        {"pressure", s.times.pressure},
-                        {"structure_forces", s.structure_times.structure_forces},
-                        {"coupling", s.structure_times.coupling},
-                        {"fluid", s.structure_nodes ? s.structure_times.fluid
-                                                    : s.times.advection + s.times.level_set + s.times.pressure},
-                        {"output", s.output_seconds}}}};
+  nlohmann::json j = {
+      {"steps", s.steps},
+      {"final_step", s.final_step},
+      {"final_time_s", s.final_time},
+      {"wall_s", s.wall_seconds},
+      {"setup_s", s.setup_seconds},
+      {"threads", omp_get_max_threads()},
+      {"peak_rss_bytes", s.peak_rss_bytes},
+      {"cells", grid.cell_count()},
+      {"cell_steps_per_s", double(grid.cell_count()) * double(s.steps) / loop},
+      {"structure_nodes", s.structure_nodes},
+      {"structure_elements", s.structure_elements},
+      {"poisson_iterations", s.poisson_iterations},
+      {"implicit_viscous_steps", s.implicit_viscous_steps},
+      {"viscous_iterations", s.viscous_iterations},
+      {"failed_pressure_solves", s.failed_pressure_solves},
+      {"stopped_by_signal", s.stopped_by_signal},
+      {"seconds",
+       {{"advection", s.times.advection},
+        {"level_set", s.times.level_set},
+        {"pressure", s.times.pressure},
+        {"viscous", s.times.viscous},
+        {"structure_forces", s.structure_times.structure_forces},
+        {"coupling", s.structure_times.coupling},
+        {"fluid", s.structure_nodes ? s.structure_times.fluid
+                                    : s.times.advection + s.times.level_set + s.times.pressure + s.times.viscous},
+        {"output", s.output_seconds}}}};
   core::write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
 }
 
@@ -198,7 +202,14 @@ std::vector<CsvColumn> Simulation::fluid_columns() {
     o << (initial_row_ || row_.fluid.poisson.relative_residual <= case_.flow.poisson_tolerance ? 1 : 0);
   }));
   c.push_back(
+      csv_column(col::poisson_retry_iterations, [this](std::ostream& o) { o << row_.fluid.poisson.retry_iterations; }));
+  c.push_back(
       csv_column(col::bounded_density_faces, [this](std::ostream& o) { o << row_.fluid.bounded_density_faces; }));
+  c.push_back(csv_column(col::viscous_implicit, [this](std::ostream& o) { o << row_.fluid.viscous_implicit; }));
+  c.push_back(csv_column(col::viscous_iterations, [this](std::ostream& o) { o << row_.fluid.viscous.iterations; }));
+  c.push_back(
+      csv_column(col::viscous_residual, [this](std::ostream& o) { o << row_.fluid.viscous.relative_residual; }));
+  c.push_back(csv_column(col::level_set_shift, [this](std::ostream& o) { o << row_.fluid.level_set_shift; }));
   c.push_back(csv_column(col::wall, [this](std::ostream& o) { o << omp_get_wtime() - wall_start_; }));
   return c;
 }
@@ -319,6 +330,8 @@ StepResult Simulation::advance() {
   }
   ++summary_.steps;
   summary_.poisson_iterations += r.fluid.poisson.iterations;
+  summary_.implicit_viscous_steps += r.fluid.viscous_implicit;
+  summary_.viscous_iterations += r.fluid.viscous.iterations;
   const FlowState& s = fluid_->state();
   const double io0 = omp_get_wtime();
   row_ = r;
@@ -349,9 +362,10 @@ void Simulation::check_pressure_solve(const StepResult& r) {
     char text[320];
     std::snprintf(text, sizeof text,
                   "step %ld: the pressure solve ended at relative residual %.3e = %.3g x pressure.tolerance (%.3g) "
-                  "after %d iterations, above pressure.max_residual_ratio = %.3g; last checkpoint: %s",
+                  "after %d iterations and %d of the SMG retry, above pressure.max_residual_ratio = %.3g; last "
+                  "checkpoint: %s",
                   step, r.fluid.poisson.relative_residual, ratio, f.poisson_tolerance, r.fluid.poisson.iterations,
-                  f.poisson_max_residual_ratio,
+                  r.fluid.poisson.retry_iterations, f.poisson_max_residual_ratio,
                   summary_.last_checkpoint.empty() ? "none" : summary_.last_checkpoint.c_str());
     throw std::runtime_error(text);
   }
@@ -363,9 +377,10 @@ void Simulation::check_pressure_solve(const StepResult& r) {
   char text[320];
   std::snprintf(text, sizeof text,
                 "warning: step %ld: pressure solve not converged: relative residual %.3e = %.3g x pressure.tolerance "
-                "after %d iterations (pressure.max_iterations = %d); %ld such steps since the last warning",
-                step, r.fluid.poisson.relative_residual, ratio, r.fluid.poisson.iterations, f.poisson_max_iterations,
-                unwarned_failures_);
+                "after %d iterations and %d of the SMG retry (pressure.max_iterations = %d each); %ld such steps "
+                "since the last warning",
+                step, r.fluid.poisson.relative_residual, ratio, r.fluid.poisson.iterations,
+                r.fluid.poisson.retry_iterations, f.poisson_max_iterations, unwarned_failures_);
   // A warning must reach the user even in a quiet run: the results may be wrong.
   if (progress_.quiet())
     std::fprintf(stderr, "gisim: %s\n", text);

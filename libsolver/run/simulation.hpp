@@ -44,12 +44,14 @@ struct RunSummary {
   double final_time = 0;  ///< [s]
   double wall_seconds = 0;
   double setup_seconds = 0;   ///< before the first step: initial state or restart, first output
-  PhaseTimes times;           ///< advection, level set, pressure [s]
+  PhaseTimes times;           ///< advection, level set, pressure, viscous solve [s]
   IBFETimes structure_times;  ///< body forces, coupling (summed over bodies), fluid step [s] (runs with bodies)
   long structure_nodes = 0, structure_elements = 0;  ///< summed over bodies
   double peak_rss_bytes = 0;                         ///< the process's peak resident memory
   double output_seconds = 0;                         ///< fields, surfaces, CSV, checkpoints [s]
   long poisson_iterations = 0;                       ///< summed over the steps of this run
+  long implicit_viscous_steps = 0;                   ///< steps whose viscous stress was implicit
+  long viscous_iterations = 0;                       ///< their solves' iterations, summed
   int stopped_by_signal = 0;                         ///< the signal number, or 0
   std::string last_checkpoint;                       ///< the newest checkpoint's manifest ("" if none)
   long failed_pressure_solves = 0;                   ///< steps whose solve ended above pressure.tolerance

@@ -114,22 +114,29 @@ TEST(PressureSolve, FailedSolvesAreMarkedWarnedAndStopTheRunFarAboveTolerance) {
   // Rate-limited: the first failure is reported, the next ones within 10 s are not.
   EXPECT_NE(warnings.find("warning: step 1: pressure solve not converged"), std::string::npos) << warnings;
   EXPECT_EQ(lines(warnings), 1) << warnings;
-  std::ifstream csv(dir / "lenient" / "diagnostics.csv");
-  std::string header, row;
-  std::getline(csv, header);
-  std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
-  const auto col = std::find(names.begin(), names.end(), columns::poisson_converged.name);
-  ASSERT_NE(col, names.end()) << header;
-  std::vector<std::string> flags;
-  while (std::getline(csv, row)) {
-    std::stringstream rs(row);
-    std::string f;
-    for (long i = 0; i <= col - names.begin(); ++i) std::getline(rs, f, ',');
-    flags.push_back(f);
-  }
-  EXPECT_EQ(flags, (std::vector<std::string>{"1", "0", "0", "0", "0", "0", "0"}));  // row 0: no solve
+  auto column = [&](const char* name) {
+    std::ifstream csv(dir / "lenient" / "diagnostics.csv");
+    std::string header, row;
+    std::getline(csv, header);
+    std::vector<std::string> names;
+    std::stringstream hs(header);
+    for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
+    const auto col = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(col, names.end()) << header;
+    std::vector<std::string> values;
+    while (std::getline(csv, row)) {
+      std::stringstream rs(row);
+      std::string f;
+      for (long i = 0; i <= col - names.begin(); ++i) std::getline(rs, f, ',');
+      values.push_back(f);
+    }
+    return values;
+  };
+  EXPECT_EQ(column(columns::poisson_converged.name),
+            (std::vector<std::string>{"1", "0", "0", "0", "0", "0", "0"}));  // row 0: no solve
+  // Each failed first solve was retried with PCG + SMG (one iteration: the same limit) first.
+  EXPECT_EQ(column(columns::poisson_retry_iterations.name),
+            (std::vector<std::string>{"0", "1", "1", "1", "1", "1", "1"}));
 
   // The default bound (1e3 x tolerance) stops the CLI run: exit 2, the step, the last checkpoint.
   j["pressure"] = {{"max_iterations", 1}};
