@@ -47,17 +47,9 @@ ImplicitViscousSolver::ImplicitViscousSolver(const Grid& grid, const Boundaries&
 
 void ImplicitViscousSolver::apply(const FaceField& rho, const Field& mu, double c, const FaceField& x,
                                   FaceField& out) const {
-  for (int d = 0; d < 3; ++d) {
-    double* o = out.c[d].data();
-    for_each_face(grid_, unknowns_[d], [&](int, int, int, std::ptrdiff_t f) { o[f] = 0; });
-  }
-  add_viscous_force(grid_, unknowns_, x, mu, out);
-  for (int d = 0; d < 3; ++d) {
-    double* o = out.c[d].data();
-    const double* r = rho.c[d].data();
-    const double* xd = x.c[d].data();
-    for_each_face(grid_, unknowns_[d], [&](int, int, int, std::ptrdiff_t f) { o[f] = r[f] * xd[f] - c * o[f]; });
-  }
+  for_each_viscous_force(grid_, unknowns_, x, mu, [&](int d, std::ptrdiff_t f, double stress) {
+    out.c[d][f] = rho.c[d][f] * x.c[d][f] - c * stress;
+  });
 }
 
 ViscousSolveStats ImplicitViscousSolver::solve(const FaceField& rho, const Field& mu, double c, const FaceField& b,

@@ -1,5 +1,5 @@
 // Fuzz target: the fluid checkpoint (gisim::solver::read_checkpoint) against a fixed 1x2x1
-// grid, whose checkpoint is 50,784 bytes (11 fields of 8x9x8 stored values, ghosts included);
+// grid, whose checkpoint is 50,792 bytes (11 fields of 8x9x8 stored values, ghosts included);
 // the input is written to a scratch file first.
 //   run: fuzz_checkpoint -runs=20000 -max_len=65536 tests/fuzz/corpus/checkpoint
 #include <cstddef>
