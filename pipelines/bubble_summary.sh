@@ -1,7 +1,10 @@
 #!/bin/sh
 # Prints one line per rising-bubble run folder (gisim run of data/cases/rising_bubble*.json):
 # wall time, steps, cell-steps/s and peak memory from run_summary.json; the bubble's centroid
-# height and rise velocity at t = 0.5 and 1 s and its volume change from diagnostics.csv.
+# height and rise velocity at t = 0.5 and 1 s and its volume change from diagnostics.csv; at
+# 64^3 and 128^3, whether the centroid and rise velocity at t = 0.5 agree with Basilisk's on
+# the same grid (the issue's runs on this machine: 0.0284 m and 0.395 m/s at 64^3, 0.0303 m and
+# 0.400 m/s at 128^3) within 2% of the rise from y = -0.1 (0.0026 m) and 3% of the velocity.
 # Usage: bubble_summary.sh RUN_DIR...
 set -eu
 for run in "$@"; do
@@ -36,7 +39,17 @@ for run in "$@"; do
     END {
       printf "%s: %d^3, %d thread(s): %d steps to t = %.3g s, wall %.1f s, %.3g cell-steps/s, peak RSS %.0f MiB; ", \
         run, cells ^ (1 / 3) + 0.5, threads, steps, t[last], wall, rate, rss / 1048576
-      printf "centroid y %.4f m at t = 0.5, %.4f m at t = 1; rise velocity %.3f and %.3f m/s; gas volume change %+.4f%%\n", \
-        at(0.5), at(1.0), rise(0.5), rise(1.0), 100 * (v[last] / v[2] - 1)
+      if (t[last] >= 1 - 1e-9)
+        printf "centroid y %.4f m at t = 0.5, %.4f m at t = 1; rise velocity %.3f and %.3f m/s; ", at(0.5), at(1.0), rise(0.5), rise(1.0)
+      else if (t[last] >= 0.5 - 1e-9)
+        printf "centroid y %.4f m at t = 0.5; rise velocity %.3f m/s; ", at(0.5), rise(0.5)
+      printf "gas volume change %+.4f%%\n", 100 * (v[last] / v[2] - 1)
+      n = int(cells ^ (1 / 3) + 0.5)
+      if (n == 64) { y_ref = 0.0284; u_ref = 0.395 } else if (n == 128) { y_ref = 0.0303; u_ref = 0.400 } else exit
+      if (t[last] < 0.5) { print "  against Basilisk: NOT JUDGED (the run ends before t = 0.5)"; exit }
+      dy = at(0.5) - y_ref; du = rise(0.5) / u_ref - 1
+      ok = (dy < 0.0026 && dy > -0.0026 && du < 0.03 && du > -0.03)
+      printf "  against Basilisk at %d^3, t = 0.5: centroid %+.4f m (2%% of the rise: 0.0026), rise velocity %+.1f%% (3%%): %s\n", \
+        n, dy, 100 * du, ok ? "PASS" : "FAIL"
     }' "$csv"
 done

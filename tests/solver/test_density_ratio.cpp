@@ -20,6 +20,7 @@ namespace {
 struct BubbleRun {
   long steps = 0, unconverged = 0, bounded = 0, implicit_steps = 0;
   double worst_residual = 0, fastest = 0, centroid_y = 0, largest_shift = 0, uncorrected_volume_change = 0;
+  double volume_change = 0;
 };
 
 // The rising-bubble benchmark (data/cases/rising_bubble.json, ratio 1000) at 32^3 to t = 0.5.
@@ -47,6 +48,7 @@ BubbleRun rising_bubble_32(const std::string& scheme) {
   }
   const Diagnostics d = solver.diagnostics();
   r.centroid_y = d.phases[0].centroid[1];
+  r.volume_change = d.phases[0].volume / d0.phases[0].volume - 1;
   // The volume the level set alone would have kept: a shift s of phi changes the inside volume
   // by about -s times the interface's area (4 pi R^2 for the sphere of radius 0.25).
   r.uncorrected_volume_change = (d.phases[0].volume + shifted * 4 * M_PI * 0.25 * 0.25) / d0.phases[0].volume - 1;
@@ -62,13 +64,15 @@ BubbleRun rising_bubble_32(const std::string& scheme) {
 // Checks common to both schemes. No spurious velocities: the bubble rises at about 0.4 and
 // the liquid around it moves at about 1 at most. The bubble rises as in Basilisk, whose
 // centroid is at y = 0.0284 (64^3) and 0.0303 (128^3) at t = 0.5, from -0.1: within 0.01 of
-// those, 8% of the rise. The volume correction moves the interface by less than 1% of a cell
-// per step, so it does not reshape it.
+// those, 8% of the rise. The gas volume stays within 0.05% (the level set alone lost 0.53%
+// with explicit viscosity, 0.09% with implicit), and the volume correction that keeps it
+// moves the interface by less than 1% of a cell per step, so it does not reshape it.
 void expect_a_clean_rise(const BubbleRun& r, double h) {
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_LT(r.fastest, 1.5);
   EXPECT_GT(r.centroid_y, 0.0284 - 0.01);
   EXPECT_LT(r.centroid_y, 0.0303 + 0.01);
+  EXPECT_LT(std::abs(r.volume_change), 5e-4);
   EXPECT_LT(r.largest_shift, 0.01 * h);
 }
 
