@@ -62,10 +62,12 @@ struct Case {
 };
 
 /// Memory of a run [bytes] by the fluid grid's cell count: kRunBaseBytes + kRunBytesPerCell * cells.
-/// Fitted to the peak resident memory (run_summary.json) of two-phase `gisim run`s of 2 steps:
-/// 32^3 99 MB, 64^3 248 MB, 96^3 626 MB, 128^3 1341 MB, i.e. about 590 bytes per cell beyond
+/// Fitted to the peak resident memory of two-phase `gisim run`s: 32^3 99 MB, 64^3 248 MB,
+/// 96^3 626 MB, 128^3 1341 MB (2 steps, explicit viscosity), i.e. about 590 bytes per cell
+/// beyond 100 MB; the implicit viscous solve's five face fields (120 bytes per cell) took the
+/// rising bubble to 271 MB at 64^3 and 1684 MB at 128^3 (GNU time), 755 bytes per cell beyond
 /// 100 MB, rounded up.
-constexpr double kRunBytesPerCell = 600, kRunBaseBytes = 1e8;
+constexpr double kRunBytesPerCell = 760, kRunBaseBytes = 1e8;
 double estimated_run_bytes(double cells);
 
 /// Validates j (from file `source`) and fills every default (those of the structs above and

@@ -468,7 +468,7 @@ void FlowSolver::implicit_viscous_step(double dt, StepReport& report) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("step " + std::to_string(state_.step + 1) + ": " + e.what());
   }
-  if (report.viscous.relative_residual > par_.viscous_max_residual_ratio * par_.viscous_tolerance) {
+  if (!(report.viscous.relative_residual <= par_.viscous_max_residual_ratio * par_.viscous_tolerance)) {  // NaN too
     char text[300];
     std::snprintf(text, sizeof text,
                   "step %ld: the implicit viscous solve ended at relative residual %.3g after %d iterations, "

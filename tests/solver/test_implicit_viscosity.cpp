@@ -221,3 +221,33 @@ TEST(ImplicitViscosity, CreepingDropReachesTheExplicitTerminalVelocityIn50xFewer
   EXPECT_GE(double(explicit_run.steps) / double(implicit_run.steps), 50);
   EXPECT_NEAR(implicit_run.velocity / explicit_run.velocity, 1.0, 0.01);
 }
+
+// A viscous solve that ends far above its tolerance stops the step, naming it and the fix,
+// instead of handing an unconverged velocity to the projection.
+TEST(ImplicitViscosity, SolveFarAboveToleranceStopsTheStepNamingIt) {
+  FlowParameters p = test::periodic_box(16, 16, 16, 1.0 / 16);
+  p.fluids[0] = FluidProperties{0.001, 1e-4};
+  p.fluids[1] = FluidProperties{1.0, 1e-2};
+  p.gravity = Eigen::Vector3d(0, -1, 0);
+  p.dt_max = 0.01;
+  p.viscous_max_iterations = 2;
+  FlowSolver solver(p);
+  const Grid& g = p.grid;
+  for (int k = -kGhost; k <= 16 + kGhost; ++k)
+    for (int j = -kGhost; j <= 16 + kGhost; ++j)
+      for (int i = -kGhost; i <= 16 + kGhost; ++i) {
+        const auto x = g.position(i, j, k, -1);
+        solver.state().level_set[g.index(i, j, k)] = std::hypot(x[0] - 0.5, x[1] - 0.4, x[2] - 0.5) - 0.25;
+      }
+  solver.apply_boundary_conditions();
+  solver.initialise_pressure();
+  try {
+    solver.step(0.01);
+    FAIL() << "two iterations were enough";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the implicit viscous solve ended at relative residual"), std::string::npos) << m;
+    EXPECT_NE(m.find("raise viscous.max_iterations"), std::string::npos) << m;
+    EXPECT_EQ(m.rfind("step 1: ", 0), 0u) << m;
+  }
+}
