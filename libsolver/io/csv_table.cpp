@@ -1,5 +1,6 @@
 #include "libsolver/io/csv_table.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -39,6 +40,14 @@ void CsvTable::open(bool restart, long restart_step) {
       keep.push_back(line);
     }
   }
+  // Rows under another header would be read by name into the wrong columns: a folder written
+  // by a gisim with other columns (or another case) is not continued.
+  if (!keep.empty() && keep.front() != header())
+    throw std::runtime_error(
+        path_ + ": its header (" + std::to_string(std::count(keep.front().begin(), keep.front().end(), ',') + 1) +
+        " columns) is not the one this run writes (" + std::to_string(columns_.size()) + " columns: " + header() +
+        "): written by another gisim version or case; restart into a "
+        "new folder");
   if (keep.empty()) keep.push_back(header());
   core::write_atomically(path_, [&](std::ostream& o) {
     for (const std::string& l : keep) o << l << '\n';

@@ -32,7 +32,8 @@ class CsvTable {
   std::string header() const;
 
   /// Fresh: writes the header. Restart (the file exists): keeps the rows whose first field
-  /// is <= restart_step; a missing file on restart starts fresh. Atomic either way.
+  /// is <= restart_step; a missing file on restart starts fresh; a file whose header differs
+  /// from this table's throws std::runtime_error naming it. Atomic either way.
   void open(bool restart, long restart_step);
   void write_row();
   /// Flushes the stream; throws std::runtime_error naming the file if a write failed.

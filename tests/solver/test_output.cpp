@@ -109,6 +109,20 @@ TEST(Output, CsvTableRestartDropsLaterAndPartialRows) {
   fresh.flush();
   std::ifstream in3(path);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in3), std::istreambuf_iterator<char>()), "step,value_m\n");
+  // A table with another column (a newer gisim restarting an older run's folder) refuses to
+  // append its rows under the old header, and leaves the file as it was.
+  CsvTable wider(path.string(),
+                 {table.columns()[0], table.columns()[1], {"extra", "", [](std::ostream& o) { o << 1; }}});
+  try {
+    wider.open(true, 0);
+    FAIL() << "appended under another header";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("its header (2 columns) is not the one this run writes (3 columns"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ifstream in4(path);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in4), std::istreambuf_iterator<char>()), "step,value_m\n");
   std::filesystem::remove(path);
 }
 
