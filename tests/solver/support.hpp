@@ -45,6 +45,21 @@ inline void set_faces(const Grid& g, FaceField& u, const std::function<double(in
         for (int i = -kGhost; i <= g.n[0] + kGhost; ++i) u.c[c][g.index(i, j, k)] = fn(c, g.position(i, j, k, c));
 }
 
+/// Sets the level set at every stored cell (ghosts included) to the signed distance to the
+/// sphere of the given centre and radius [m], negative inside, then fills the boundary
+/// conditions.
+inline void set_sphere(FlowSolver& s, const std::array<double, 3>& centre, double radius) {
+  const Grid& g = s.grid();
+  for (int k = -kGhost; k <= g.n[2] + kGhost; ++k)
+    for (int j = -kGhost; j <= g.n[1] + kGhost; ++j)
+      for (int i = -kGhost; i <= g.n[0] + kGhost; ++i) {
+        const auto x = g.position(i, j, k, -1);
+        s.state().level_set[g.index(i, j, k)] =
+            std::hypot(x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]) - radius;
+      }
+  s.apply_boundary_conditions();
+}
+
 /// Max over the unknown faces of |u_c - fn(c, x)|.
 inline double max_face_error(const FlowSolver& s, const std::function<double(int, const std::array<double, 3>&)>& fn) {
   const Grid& g = s.grid();

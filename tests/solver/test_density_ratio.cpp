@@ -11,6 +11,7 @@
 #include "libsolver/case/case.hpp"
 #include "libsolver/pressure/poisson.hpp"
 #include "libsolver/run/simulation.hpp"
+#include "support.hpp"
 
 using namespace gisim;
 using namespace gisim::solver;
@@ -152,14 +153,11 @@ double departure_from_uniform_flow(double ratio, bool drop, const Eigen::Vector3
   p.conserve_inside_volume = true;
   FlowSolver solver(p);
   const Grid& g = p.grid;
-  for (int k = -kGhost; k <= n + kGhost; ++k)
-    for (int j = -kGhost; j <= n + kGhost; ++j)
-      for (int i = -kGhost; i <= n + kGhost; ++i) {
-        const auto x = g.position(i, j, k, -1);
-        solver.state().level_set[g.index(i, j, k)] = std::hypot(x[0] - 0.5, x[1] - 0.5, x[2] - 0.5) - 0.25;
-        for (int c = 0; c < 3; ++c) solver.state().velocity.c[c][g.index(i, j, k)] = velocity[c];
-      }
-  solver.apply_boundary_conditions();
+  for (int c = 0; c < 3; ++c) {
+    Field& u = solver.state().velocity.c[c];
+    std::fill(u.begin(), u.end(), velocity[c]);
+  }
+  test::set_sphere(solver, {0.5, 0.5, 0.5}, 0.25);
   solver.initialise_pressure();
   double worst = 0;
   for (int step = 0; step < 40; ++step) {

@@ -9,6 +9,7 @@
 
 #include "libsolver/case/case.hpp"
 #include "libsolver/run/simulation.hpp"
+#include "support.hpp"
 
 using namespace gisim;
 using namespace gisim::solver;
@@ -66,13 +67,7 @@ DropVolume drop_volume(long steps, bool corrected) {
   p.conserve_inside_volume = corrected;
   FlowSolver solver(p);
   const Grid& g = p.grid;
-  for (int k = -kGhost; k <= 16 + kGhost; ++k)
-    for (int j = -kGhost; j <= 16 + kGhost; ++j)
-      for (int i = -kGhost; i <= 16 + kGhost; ++i) {
-        const auto x = g.position(i, j, k, -1);
-        solver.state().level_set[g.index(i, j, k)] = std::hypot(x[0] - 0.01, x[1] - 0.01, x[2] - 0.013) - 0.005;
-      }
-  solver.apply_boundary_conditions();
+  test::set_sphere(solver, {0.01, 0.01, 0.013}, 0.005);
   solver.initialise_pressure();
   const double eps = p.interface_half_width_cells * g.h;
   const PhaseMeasure start = phase_measures(g, solver.state().level_set, eps)[0];

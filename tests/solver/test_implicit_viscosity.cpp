@@ -168,14 +168,8 @@ SettlingDrop settling_drop(ViscousScheme scheme, double dt_max) {
   p.conserve_inside_volume = true;
   FlowSolver solver(p);
   const Grid& g = p.grid;
-  Field& phi = solver.state().level_set;
-  for (int k = -kGhost; k <= n + kGhost; ++k)
-    for (int j = -kGhost; j <= n + kGhost; ++j)
-      for (int i = -kGhost; i <= n + kGhost; ++i) {
-        const auto x = g.position(i, j, k, -1);
-        phi[g.index(i, j, k)] = std::hypot(x[0] - 0.5, x[1] - 0.5, x[2] - 0.55) - radius;
-      }
-  solver.apply_boundary_conditions();
+  const Field& phi = solver.state().level_set;
+  test::set_sphere(solver, {0.5, 0.5, 0.55}, radius);
   solver.initialise_pressure();
   SettlingDrop r;
   const double v0 = solver.diagnostics().phases[0].volume;
@@ -232,14 +226,7 @@ TEST(ImplicitViscosity, SolveFarAboveToleranceStopsTheStepNamingIt) {
   p.dt_max = 0.01;
   p.viscous_max_iterations = 2;
   FlowSolver solver(p);
-  const Grid& g = p.grid;
-  for (int k = -kGhost; k <= 16 + kGhost; ++k)
-    for (int j = -kGhost; j <= 16 + kGhost; ++j)
-      for (int i = -kGhost; i <= 16 + kGhost; ++i) {
-        const auto x = g.position(i, j, k, -1);
-        solver.state().level_set[g.index(i, j, k)] = std::hypot(x[0] - 0.5, x[1] - 0.4, x[2] - 0.5) - 0.25;
-      }
-  solver.apply_boundary_conditions();
+  test::set_sphere(solver, {0.5, 0.4, 0.5}, 0.25);
   solver.initialise_pressure();
   try {
     solver.step(0.01);
