@@ -160,13 +160,7 @@ double FlowSolver::interface_viscous_diffusivity() const {
         for (int i = b.lo[0]; i < b.hi[0]; ++i) {
           const std::ptrdiff_t f = g.index(i, j, k);
           if (std::min(std::abs(phi[f]), std::abs(phi[f - sc])) > band) continue;
-          double diagonal = 2 * (mu(f) + mu(f - sc));
-          for (int d = 0; d < 3; ++d) {
-            if (d == c) continue;
-            const std::ptrdiff_t sd = g.stride(d);
-            for (const std::ptrdiff_t e : {f, f - sd})  // the edges above and below along d
-              diagonal += 0.25 * (mu(e) + mu(e - sc) + mu(e + sd) + mu(e + sd - sc));
-          }
+          const double diagonal = viscous_diagonal(g, c, f, mu);
           const double rho = r_in + (r_out - r_in) * smoothed_heaviside(0.5 * (phi[f] + phi[f - sc]), eps);
           nu = std::max(nu, diagonal / (8 * rho));
         }

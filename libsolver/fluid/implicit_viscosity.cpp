@@ -58,19 +58,12 @@ ViscousSolveStats ImplicitViscousSolver::solve(const FaceField& rho, const Field
   const double coefficient = c / (g.h * g.h);
   // The operator's diagonal: rho + c (2 mu_above + 2 mu_below + the four edge means) / h^2
   // (walls add a little more through their ghosts; a preconditioner need not be exact).
+  auto cell_mu = [&](std::ptrdiff_t cell) { return mu[cell]; };
   for (int d = 0; d < 3; ++d) {
-    const std::ptrdiff_t sd = g.stride(d);
     double* diag = diagonal_.c[d].data();
     const double* r = rho.c[d].data();
     for_each_face(g, unknowns_[d], [&](int, int, int, std::ptrdiff_t f) {
-      double sum = 2 * (mu[f] + mu[f - sd]);
-      for (int e = 0; e < 3; ++e) {
-        if (e == d) continue;
-        const std::ptrdiff_t se = g.stride(e);
-        for (const std::ptrdiff_t edge : {f, f - se})
-          sum += 0.25 * (mu[edge] + mu[edge - sd] + mu[edge + se] + mu[edge + se - sd]);
-      }
-      diag[f] = r[f] + coefficient * sum;
+      diag[f] = r[f] + coefficient * viscous_diagonal(g, d, f, cell_mu);
     });
   }
 

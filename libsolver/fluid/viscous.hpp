@@ -37,6 +37,22 @@ void for_each_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unkn
   }
 }
 
+/// The stress operator's diagonal at face f of component c, times h^2 [Pa s]:
+/// 2 mu_above + 2 mu_below + the means of the four edges around f (the coefficient of u_f in
+/// for_each_viscous_force's stencil away from walls). mu(cell) gives a cell's viscosity.
+template <class Mu>
+double viscous_diagonal(const Grid& grid, int c, std::ptrdiff_t f, Mu&& mu) {
+  const std::ptrdiff_t sc = grid.stride(c);
+  double sum = 2 * (mu(f) + mu(f - sc));
+  for (int d = 0; d < 3; ++d) {
+    if (d == c) continue;
+    const std::ptrdiff_t sd = grid.stride(d);
+    for (const std::ptrdiff_t e : {f, f - sd})  // the edges above and below along d
+      sum += 0.25 * (mu(e) + mu(e - sc) + mu(e + sd) + mu(e + sd - sc));
+  }
+  return sum;
+}
+
 /// Adds div[mu (grad u + grad u^T)] [N/m^3] to rhs at the unknown faces of each component
 /// (for_each_viscous_force).
 void add_viscous_force(const Grid& grid, const std::array<FaceBox, 3>& unknowns, const FaceField& u, const Field& mu,
