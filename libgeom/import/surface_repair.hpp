@@ -23,14 +23,14 @@ struct SurfaceRepairOptions {
 /// What repair_cavity_surface found and did, for the report and the log.
 struct SurfaceRepairLog {
   long input_vertices = 0, input_faces = 0;
-  long merged_vertices = 0;          // vertices closer than 1e-9 of the bounding diagonal to another, welded
-  long removed_degenerate_faces = 0; // zero-area or repeated-vertex faces removed
-  long removed_duplicate_faces = 0;  // faces on the same three vertices as another, removed
-  long removed_components = 0;       // connected components other than the largest (by area), removed
-  long flipped_faces = 0;            // faces reoriented to agree with their neighbours and point outward
-  long filled_holes = 0;             // openings narrower than max_hole_diameter, filled
-  long filled_hole_faces = 0;        // faces those fills added
-  long ends = 0;                     // openings kept as the tube's ends (0, 1 or 2)
+  long merged_vertices = 0;           // vertices closer than 1e-9 of the bounding diagonal to another, welded
+  long removed_degenerate_faces = 0;  // zero-area or repeated-vertex faces removed
+  long removed_duplicate_faces = 0;   // faces on the same three vertices as another, removed
+  long removed_components = 0;        // connected components other than the largest (by area), removed
+  long flipped_faces = 0;             // faces reoriented to agree with their neighbours and point outward
+  long filled_holes = 0;              // openings narrower than max_hole_diameter, filled
+  long filled_hole_faces = 0;         // faces those fills added
+  long ends = 0;                      // openings kept as the tube's ends (0, 1 or 2)
 };
 
 /// A repaired cavity surface: one connected, oriented 2-manifold without self-intersections,
@@ -38,7 +38,8 @@ struct SurfaceRepairLog {
 struct CavitySurface {
   TriSurface surface;
   /// The boundary loops kept as ends (at most 2), each as vertex indices into surface in order
-  /// along the loop (first vertex not repeated at the end).
+  /// along the loop (first vertex not repeated at the end), in the direction that gives the
+  /// fan (loop[i], loop[i+1], centroid) closing it the surface's outward orientation.
   std::vector<std::vector<int>> ends;
   SurfaceRepairLog log;
 };

@@ -1,0 +1,409 @@
+#include "libgeom/import/surface_repair.hpp"
+
+#include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Surface_mesh.h>
+#include <Eigen/Geometry>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+namespace gisim::geom {
+
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using Polygon = std::array<std::size_t, 3>;
+using Loops = std::vector<std::vector<int>>;
+// Hole fairing's linear solver, named because libgeom does not define CGAL_EIGEN3_ENABLED,
+// which would make it CGAL's default.
+using FairingSolver = CGAL::Eigen_solver_traits<
+    Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::COLAMDOrdering<int>>>;
+
+// Vertices closer than this fraction of the bounding box diagonal are one vertex: far below
+// any segmentation's voxel, far above the rounding of coordinates to float in STL files.
+constexpr double kWeldFraction = 1e-9;
+// A capped surface enclosing less than this fraction of its bounding box diagonal cubed has no
+// inside to point out of.
+constexpr double kMinVolumeFraction = 1e-9;
+
+Eigen::Vector3d row(const Points3& v, long i) { return v.row(i).transpose(); }
+
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
+
+std::string location(const Eigen::Vector3d& p) {
+  return "(" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + ") m";
+}
+
+std::uint64_t edge_key(int a, int b) {
+  return (std::uint64_t{static_cast<std::uint32_t>(a)} << 32) | static_cast<std::uint32_t>(b);
+}
+
+std::uint64_t undirected_key(int a, int b) { return edge_key(std::min(a, b), std::max(a, b)); }
+
+double diagonal(const Points3& v) { return (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm(); }
+
+double face_area(const Points3& v, int a, int b, int c) {
+  return 0.5 * (row(v, b) - row(v, a)).cross(row(v, c) - row(v, a)).norm();
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Boundary loops of an oriented surface, each along its border halfedges (every boundary face
+// edge a->b contributes b->a), so that a fan (loop[i], loop[i+1], centroid) closing the loop
+// has the orientation of the faces next to it. Returns false, with the vertex in `touching`,
+// where a vertex starts two border halfedges: loops that touch are not one closed loop each.
+bool boundary_loops(const Triangles& faces, long vertex_count, Loops& loops, int& touching) {
+  std::unordered_set<std::uint64_t> directed;
+  directed.reserve(static_cast<std::size_t>(faces.rows()) * 3);
+  for (long f = 0; f < faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c) directed.insert(edge_key(faces(f, c), faces(f, (c + 1) % 3)));
+  std::vector<int> next(vertex_count, -1);
+  for (long f = 0; f < faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = faces(f, c), b = faces(f, (c + 1) % 3);
+      if (directed.count(edge_key(b, a))) continue;
+      if (next[b] >= 0) {
+        touching = b;
+        return false;
+      }
+      next[b] = a;
+    }
+  loops.clear();
+  std::vector<char> visited(vertex_count, 0);
+  for (int start = 0; start < vertex_count; ++start) {
+    if (next[start] < 0 || visited[start]) continue;
+    std::vector<int> loop;
+    for (int v = start; !visited[v]; v = next[v]) {
+      visited[v] = 1;
+      loop.push_back(v);
+    }
+    loops.push_back(std::move(loop));
+  }
+  return true;
+}
+
+Eigen::Vector3d loop_centroid(const Points3& v, const std::vector<int>& loop) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : loop) c += row(v, i);
+  return c / static_cast<double>(loop.size());
+}
+
+// The signed volume enclosed by the surface with each loop closed by a fan about its centroid
+// (the divergence theorem; about the bounding box centre, which keeps the products small).
+double capped_volume(const TriSurface& s, const Loops& loops) {
+  const Eigen::Vector3d o = 0.5 * (s.vertices.colwise().maxCoeff() + s.vertices.colwise().minCoeff()).transpose();
+  auto p = [&](int i) { return Eigen::Vector3d(row(s.vertices, i) - o); };
+  double six_v = 0.0;
+  for (long f = 0; f < s.faces.rows(); ++f) six_v += p(s.faces(f, 0)).dot(p(s.faces(f, 1)).cross(p(s.faces(f, 2))));
+  for (const auto& loop : loops) {
+    const Eigen::Vector3d c = loop_centroid(s.vertices, loop) - o;
+    for (std::size_t i = 0; i < loop.size(); ++i) six_v += p(loop[i]).dot(p(loop[(i + 1) % loop.size()]).cross(c));
+  }
+  return six_v / 6.0;
+}
+
+// For each vertex, an earlier vertex within `tolerance` of it that is its own representative,
+// else itself; found through a grid of that cell size. Keeping the earliest vertex of each
+// cluster keeps a clean surface's indices unchanged.
+std::vector<int> weld(const Points3& v, double tolerance) {
+  struct CellHash {
+    std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+      return std::hash<std::int64_t>()(c[0] * 73856093 ^ c[1] * 19349663 ^ c[2] * 83492791);
+    }
+  };
+  const Eigen::RowVector3d low = v.colwise().minCoeff();
+  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, CellHash> grid;
+  std::vector<int> representative(v.rows());
+  for (int i = 0; i < v.rows(); ++i) {
+    std::array<std::int64_t, 3> cell;
+    for (int k = 0; k < 3; ++k) cell[k] = static_cast<std::int64_t>(std::floor((v(i, k) - low(k)) / tolerance));
+    representative[i] = i;
+    for (int dx = -1; dx <= 1 && representative[i] == i; ++dx)
+      for (int dy = -1; dy <= 1 && representative[i] == i; ++dy)
+        for (int dz = -1; dz <= 1 && representative[i] == i; ++dz) {
+          const auto it = grid.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if ((v.row(i) - v.row(j)).norm() <= tolerance) {
+              representative[i] = j;
+              break;
+            }
+        }
+    if (representative[i] == i) grid[cell].push_back(i);
+  }
+  return representative;
+}
+
+// The surface on the vertices that `faces` use, renumbered in their original order.
+TriSurface compacted(const Points3& vertices, const std::vector<std::array<int, 3>>& faces) {
+  std::vector<int> index(vertices.rows(), -1);
+  for (const auto& f : faces)
+    for (int v : f) index[v] = 0;
+  int count = 0;
+  for (int& i : index)
+    if (i == 0) i = count++;
+  TriSurface s;
+  s.vertices.resize(count, 3);
+  for (long i = 0; i < vertices.rows(); ++i)
+    if (index[i] >= 0) s.vertices.row(index[i]) = vertices.row(i);
+  s.faces.resize(static_cast<long>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    s.faces.row(static_cast<long>(f)) << index[faces[f][0]], index[faces[f][1]], index[faces[f][2]];
+  return s;
+}
+
+std::vector<Point> cgal_points(const Points3& v) {
+  std::vector<Point> points;
+  points.reserve(v.rows());
+  for (long i = 0; i < v.rows(); ++i) points.emplace_back(v(i, 0), v(i, 1), v(i, 2));
+  return points;
+}
+
+std::vector<Polygon> cgal_polygons(const Triangles& faces) {
+  std::vector<Polygon> polygons(faces.rows());
+  for (long f = 0; f < faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c) polygons[f][c] = static_cast<std::size_t>(faces(f, c));
+  return polygons;
+}
+
+// The mesh's vertices and faces, renumbered densely.
+TriSurface to_surface(const Mesh& mesh) {
+  std::vector<int> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
+  TriSurface s;
+  s.vertices.resize(static_cast<long>(mesh.number_of_vertices()), 3);
+  int count = 0;
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    s.vertices.row(count) << p.x(), p.y(), p.z();
+    index[v.idx()] = count++;
+  }
+  s.faces.resize(static_cast<long>(mesh.number_of_faces()), 3);
+  long f = 0;
+  for (Mesh::Face_index face : mesh.faces()) {
+    int c = 0;
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) s.faces(f, c++) = index[v.idx()];
+    ++f;
+  }
+  return s;
+}
+
+// Counts what orient_polygon_soup meets. The orienter copies its visitor, so the counts live
+// outside it.
+struct OrientationFindings {
+  std::set<std::pair<std::size_t, std::size_t>> non_manifold_edges;
+  std::vector<std::size_t> split_vertices;
+  std::vector<char> reversed;
+};
+
+struct OrientationVisitor : PMP::Default_orientation_visitor {
+  OrientationFindings* found;
+  void non_manifold_edge(std::size_t a, std::size_t b, std::size_t) {
+    found->non_manifold_edges.insert(std::minmax(a, b));
+  }
+  void non_manifold_vertex(std::size_t v, std::size_t) { found->split_vertices.push_back(v); }
+  void polygon_orientation_reversed(std::size_t p) { found->reversed[p] ^= 1; }
+};
+
+}  // namespace
+
+CavitySurface repair_cavity_surface(const TriSurface& raw, const std::string& source,
+                                    const SurfaceRepairOptions& options) {
+  validate_surface(raw, source);
+  auto fail = [&](const std::string& problem, const std::string& allowed) {
+    throw std::runtime_error(source + ": " + problem + " (allowed: " + allowed + ")");
+  };
+  if (!(options.max_hole_diameter >= 0.0) || !std::isfinite(options.max_hole_diameter))
+    fail("max_hole_diameter " + number(options.max_hole_diameter) + " m", "a finite length >= 0");
+  if (!(options.degenerate_area_fraction >= 0.0) || !std::isfinite(options.degenerate_area_fraction))
+    fail("degenerate_area_fraction " + number(options.degenerate_area_fraction), "a finite fraction >= 0");
+
+  CavitySurface out;
+  SurfaceRepairLog& log = out.log;
+  log.input_vertices = raw.vertices.rows();
+  log.input_faces = raw.faces.rows();
+  const double diag = diagonal(raw.vertices);
+  if (!(diag > 0.0)) fail("all vertices coincide", "a surface with extent");
+
+  const std::vector<int> representative = weld(raw.vertices, kWeldFraction * diag);
+  for (int i = 0; i < static_cast<int>(representative.size()); ++i) log.merged_vertices += representative[i] != i;
+
+  std::vector<double> area(raw.faces.rows());
+  for (long f = 0; f < raw.faces.rows(); ++f)
+    area[f] = face_area(raw.vertices, representative[raw.faces(f, 0)], representative[raw.faces(f, 1)],
+                        representative[raw.faces(f, 2)]);
+  const double min_area = options.degenerate_area_fraction * std::accumulate(area.begin(), area.end(), 0.0) /
+                          static_cast<double>(area.size());
+  std::vector<std::array<int, 3>> faces;
+  std::vector<double> kept_area;
+  std::set<std::array<int, 3>> seen;
+  for (long f = 0; f < raw.faces.rows(); ++f) {
+    std::array<int, 3> face{representative[raw.faces(f, 0)], representative[raw.faces(f, 1)],
+                            representative[raw.faces(f, 2)]};
+    if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2] || area[f] <= min_area) {
+      ++log.removed_degenerate_faces;
+      continue;
+    }
+    std::array<int, 3> sorted = face;
+    std::sort(sorted.begin(), sorted.end());
+    if (!seen.insert(sorted).second) {
+      ++log.removed_duplicate_faces;
+      continue;
+    }
+    faces.push_back(face);
+    kept_area.push_back(area[f]);
+  }
+  if (faces.empty())
+    fail("no faces left after removing " + std::to_string(log.removed_degenerate_faces) + " degenerate faces",
+         "a surface with faces of positive area");
+
+  // Components through shared edges; the cavity is the largest by area, the rest are
+  // segmentation debris.
+  std::vector<int> parent(faces.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::unordered_map<std::uint64_t, int> edge_face;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const auto [it, inserted] = edge_face.emplace(undirected_key(faces[f][c], faces[f][(c + 1) % 3]), f);
+      if (!inserted) parent[find_root(parent, f)] = find_root(parent, it->second);
+    }
+  std::unordered_map<int, double> component_area;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f) component_area[find_root(parent, f)] += kept_area[f];
+  const int largest = std::max_element(component_area.begin(), component_area.end(), [](const auto& a, const auto& b) {
+                        return a.second < b.second;
+                      })->first;
+  log.removed_components = static_cast<long>(component_area.size()) - 1;
+  std::vector<std::array<int, 3>> cavity_faces;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+    if (find_root(parent, f) == largest) cavity_faces.push_back(faces[f]);
+  const TriSurface soup = compacted(raw.vertices, cavity_faces);
+
+  std::vector<Point> points = cgal_points(soup.vertices);
+  std::vector<Polygon> polygons = cgal_polygons(soup.faces);
+  OrientationFindings found;
+  found.reversed.assign(polygons.size(), 0);
+  OrientationVisitor visitor;
+  visitor.found = &found;
+  const bool oriented = PMP::orient_polygon_soup(points, polygons, CGAL::parameters::visitor(visitor));
+  if (!found.non_manifold_edges.empty()) {
+    const auto [a, b] = *found.non_manifold_edges.begin();
+    fail("non-manifold: " + std::to_string(found.non_manifold_edges.size()) +
+             " edges shared by more than two faces, the first at " +
+             location(0.5 * (row(soup.vertices, a) + row(soup.vertices, b))),
+         "every edge shared by at most two faces");
+  }
+  if (!oriented || !PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
+    std::string problem =
+        "cannot be oriented as one 2-manifold (faces that meet only at a vertex, or a Moebius-like band)";
+    if (!found.split_vertices.empty())
+      problem += ": " + std::to_string(found.split_vertices.size()) +
+                 " vertices where the faces around do not form one consistently oriented fan, the first at " +
+                 location(row(soup.vertices, found.split_vertices[0]));
+    fail(problem, "an orientable 2-manifold");
+  }
+  const long reversed = std::count(found.reversed.begin(), found.reversed.end(), 1);
+
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+
+  // Every opening of the mesh, as one border halfedge, with its diameter.
+  std::vector<std::pair<Mesh::Halfedge_index, double>> openings;
+  {
+    std::unordered_set<Mesh::Halfedge_index> visited;
+    for (Mesh::Halfedge_index h : mesh.halfedges()) {
+      if (!mesh.is_border(h) || visited.count(h)) continue;
+      std::vector<Point> loop;
+      for (Mesh::Halfedge_index b : CGAL::halfedges_around_face(h, mesh)) {
+        visited.insert(b);
+        loop.push_back(mesh.point(mesh.target(b)));
+      }
+      double d2 = 0.0;
+      for (std::size_t i = 0; i < loop.size(); ++i)
+        for (std::size_t j = i + 1; j < loop.size(); ++j) d2 = std::max(d2, CGAL::squared_distance(loop[i], loop[j]));
+      openings.emplace_back(h, std::sqrt(d2));
+    }
+  }
+  std::vector<double> wide;
+  for (const auto& [h, diameter] : openings)
+    if (diameter >= options.max_hole_diameter) wide.push_back(diameter);
+  if (wide.size() > 2) {
+    std::string diameters;
+    for (double d : wide) diameters += (diameters.empty() ? "" : ", ") + number(d);
+    fail(std::to_string(wide.size()) + " openings wider than max_hole_diameter " + number(options.max_hole_diameter) +
+             " m (diameters " + diameters + " m)",
+         "at most 2, the tube's ends; narrower holes are filled");
+  }
+  for (const auto& [h, diameter] : openings) {
+    if (diameter >= options.max_hole_diameter) continue;
+    std::vector<Mesh::Face_index> patch;
+    std::vector<Mesh::Vertex_index> added;
+    // Where fairing fails the hole stays filled by the refined (unfaired) triangulation.
+    PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(patch), std::back_inserter(added),
+                                          CGAL::parameters::sparse_linear_solver(FairingSolver()));
+    if (patch.empty()) {
+      const Point& p = mesh.point(mesh.target(h));
+      fail("a hole of diameter " + number(diameter) + " m near " + location({p.x(), p.y(), p.z()}) +
+               " could not be triangulated",
+           "holes that CGAL's hole filling can close");
+    }
+    ++log.filled_holes;
+    log.filled_hole_faces += static_cast<long>(patch.size());
+  }
+
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(mesh.faces(), mesh, std::back_inserter(pairs));
+  if (!pairs.empty()) {
+    auto centroid = [&](Mesh::Face_index f) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+        c += Eigen::Vector3d(mesh.point(v).x(), mesh.point(v).y(), mesh.point(v).z()) / 3.0;
+      return c;
+    };
+    fail("self-intersects: " + std::to_string(pairs.size()) + " intersecting face pairs, the first near " +
+             location(0.5 * (centroid(pairs[0].first) + centroid(pairs[0].second))),
+         "a surface that does not intersect itself");
+  }
+
+  out.surface = to_surface(mesh);
+  int touching = -1;
+  boundary_loops(out.surface.faces, out.surface.vertices.rows(), out.ends, touching);
+  const double volume = capped_volume(out.surface, out.ends);
+  if (std::abs(volume) < kMinVolumeFraction * diag * diag * diag)
+    fail("encloses no volume with its ends closed (" + number(volume) + " m^3)", "a tube or closed surface");
+  log.flipped_faces = reversed;
+  if (volume < 0.0) {
+    out.surface.faces.col(1).swap(out.surface.faces.col(2));
+    boundary_loops(out.surface.faces, out.surface.vertices.rows(), out.ends, touching);
+    log.flipped_faces = static_cast<long>(polygons.size()) - reversed;
+  }
+  log.ends = static_cast<long>(out.ends.size());
+  return out;
+}
+
+}  // namespace gisim::geom
