@@ -41,6 +41,10 @@ using FairingSolver = CGAL::Eigen_solver_traits<
 // Vertices closer than this fraction of the bounding box diagonal are one vertex: far below
 // any segmentation's voxel, far above the rounding of coordinates to float in STL files.
 constexpr double kWeldFraction = 1e-9;
+// Clipping moves vertices this close to the plane (as a fraction of the mean edge length) onto
+// it, so that no cut point lands closer than that to an existing vertex, where it would leave a
+// needle triangle. Cut edges that are short but longer than this are the remesher's to merge.
+constexpr double kSnapFraction = 1e-3;
 // A capped surface enclosing less than this fraction of its bounding box diagonal cubed has no
 // inside to point out of.
 constexpr double kMinVolumeFraction = 1e-9;
@@ -212,6 +216,19 @@ TriSurface to_surface(const Mesh& mesh) {
     ++f;
   }
   return s;
+}
+
+// Ends are indices that the CGAL mesh built from the surface would take on trust.
+void validate_ends(const CavitySurface& cavity, const std::string& name) {
+  for (std::size_t e = 0; e < cavity.ends.size(); ++e) {
+    if (cavity.ends[e].size() < 3)
+      throw std::runtime_error(name + ": end " + std::to_string(e) + " has " + std::to_string(cavity.ends[e].size()) +
+                               " vertices (allowed: a loop of 3 or more)");
+    for (int v : cavity.ends[e])
+      if (v < 0 || v >= cavity.surface.vertices.rows())
+        throw std::runtime_error(name + ": end " + std::to_string(e) + " has vertex index " + std::to_string(v) +
+                                 ", allowed 0.." + std::to_string(cavity.surface.vertices.rows() - 1));
+  }
 }
 
 // Counts what orient_polygon_soup meets. The orienter copies its visitor, so the counts live
@@ -403,6 +420,142 @@ CavitySurface repair_cavity_surface(const TriSurface& raw, const std::string& so
     log.flipped_faces = static_cast<long>(polygons.size()) - reversed;
   }
   log.ends = static_cast<long>(out.ends.size());
+  return out;
+}
+
+CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
+                              const std::string& source) {
+  const TriSurface& in = cavity.surface;
+  validate_surface(in, source);
+  validate_ends(cavity, source);
+  auto fail = [&](const std::string& problem) {
+    throw std::runtime_error(source + ": clipping plane through " + location(origin) + ": " + problem +
+                             " (allowed: a plane that cuts the surface in one closed loop)");
+  };
+  if (!origin.allFinite() || !normal.allFinite() || !(normal.norm() > 0.0)) fail("origin or normal not finite or zero");
+  const Eigen::Vector3d n = normal.normalized();
+
+  double edge_sum = 0.0;
+  for (long f = 0; f < in.faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      edge_sum += (row(in.vertices, in.faces(f, c)) - row(in.vertices, in.faces(f, (c + 1) % 3))).norm();
+  const double snap = kSnapFraction * edge_sum / (3.0 * static_cast<double>(in.faces.rows()));
+
+  // Signed distances, with every vertex within `snap` moved onto the plane (distance exactly 0).
+  Points3 vertices = in.vertices;
+  std::vector<double> d(vertices.rows());
+  for (long i = 0; i < vertices.rows(); ++i) {
+    d[i] = (row(vertices, i) - origin).dot(n);
+    if (std::abs(d[i]) <= snap) {
+      vertices.row(i) -= d[i] * n.transpose();
+      d[i] = 0.0;
+    }
+  }
+  // An end the plane crosses would merge with the cut into one loop that is not flat; one that
+  // lies in the plane (a second clip by the same plane) is the cut.
+  std::vector<char> end_kept(cavity.ends.size());
+  for (std::size_t e = 0; e < cavity.ends.size(); ++e) {
+    const auto& end = cavity.ends[e];
+    end_kept[e] = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] < 0.0; });
+    const bool removed = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] > 0.0; });
+    const bool in_plane = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] == 0.0; });
+    if (!end_kept[e] && !removed && !in_plane) fail("it crosses end " + std::to_string(e) + " of the surface");
+  }
+  const long input_count = vertices.rows();
+  std::vector<Eigen::Vector3d> cut_points;
+  std::unordered_map<std::uint64_t, int> cut_index;
+  auto cut = [&](int a, int b) {
+    const auto [it, inserted] =
+        cut_index.emplace(undirected_key(a, b), static_cast<int>(input_count + cut_points.size()));
+    if (inserted) {
+      // Interpolated from the lower index so both faces of the edge get the same point.
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      Eigen::Vector3d p = row(vertices, lo) + d[lo] / (d[lo] - d[hi]) * (row(vertices, hi) - row(vertices, lo));
+      cut_points.push_back(p - (p - origin).dot(n) * n);
+    }
+    return it->second;
+  };
+
+  // Each face clipped to the kept half-space (a triangle or a quadrilateral), triangulated.
+  std::vector<std::array<int, 3>> faces;
+  auto position = [&](int i) {
+    return i < input_count ? row(vertices, i) : cut_points[static_cast<std::size_t>(i - input_count)];
+  };
+  for (long f = 0; f < in.faces.rows(); ++f) {
+    std::vector<int> kept;
+    bool below = false;
+    for (int c = 0; c < 3; ++c) {
+      const int a = in.faces(f, c), b = in.faces(f, (c + 1) % 3);
+      if (d[a] <= 0.0) kept.push_back(a);
+      below = below || d[a] < 0.0;
+      if ((d[a] < 0.0 && d[b] > 0.0) || (d[a] > 0.0 && d[b] < 0.0)) kept.push_back(cut(a, b));
+    }
+    if (!below || kept.size() < 3) continue;  // removed, or only touching the plane
+    if (kept.size() == 3) {
+      faces.push_back({kept[0], kept[1], kept[2]});
+    } else if ((position(kept[0]) - position(kept[2])).norm() <= (position(kept[1]) - position(kept[3])).norm()) {
+      faces.push_back({kept[0], kept[1], kept[2]});
+      faces.push_back({kept[0], kept[2], kept[3]});
+    } else {
+      faces.push_back({kept[0], kept[1], kept[3]});
+      faces.push_back({kept[1], kept[2], kept[3]});
+    }
+  }
+  if (faces.empty()) fail("it removes the whole surface (every vertex is on the side the normal points to)");
+
+  Points3 all(input_count + static_cast<long>(cut_points.size()), 3);
+  all.topRows(input_count) = vertices;
+  for (std::size_t i = 0; i < cut_points.size(); ++i)
+    all.row(input_count + static_cast<long>(i)) = cut_points[i].transpose();
+  std::vector<char> on_plane(all.rows(), 1);
+  for (long i = 0; i < input_count; ++i) on_plane[i] = d[i] == 0.0;
+
+  // The old index of each kept vertex, to carry the surviving ends over.
+  std::vector<int> new_index(all.rows(), -1);
+  for (const auto& face : faces)
+    for (int v : face) new_index[v] = 0;
+  std::vector<char> kept_on_plane;
+  int count = 0;
+  for (long i = 0; i < all.rows(); ++i)
+    if (new_index[i] == 0) {
+      new_index[i] = count++;
+      kept_on_plane.push_back(on_plane[i]);
+    }
+  CavitySurface out;
+  out.log = cavity.log;
+  out.surface = compacted(all, faces);
+
+  Loops loops;
+  int touching = -1;
+  if (!boundary_loops(out.surface.faces, out.surface.vertices.rows(), loops, touching))
+    fail("the cut touches itself or an end at " + location(row(out.surface.vertices, touching)));
+  std::vector<int> cut_loops;
+  for (int l = 0; l < static_cast<int>(loops.size()); ++l)
+    if (std::all_of(loops[l].begin(), loops[l].end(), [&](int v) { return kept_on_plane[v]; })) cut_loops.push_back(l);
+  if (cut_loops.empty()) fail("it does not cut the surface");
+  if (cut_loops.size() > 1) fail("it cuts the surface in " + std::to_string(cut_loops.size()) + " loops");
+
+  // Ends below the plane are kept as they were; ends above it go with the removed part; the
+  // cut takes the place of the first end that did not survive.
+  Loops ends;
+  bool cut_placed = false;
+  for (std::size_t e = 0; e < cavity.ends.size(); ++e) {
+    if (end_kept[e]) {
+      ends.emplace_back();
+      for (int v : cavity.ends[e]) ends.back().push_back(new_index[v]);
+    } else if (!cut_placed) {
+      ends.push_back(loops[cut_loops[0]]);
+      cut_placed = true;
+    }
+  }
+  if (!cut_placed) ends.push_back(loops[cut_loops[0]]);
+  if (ends.size() > 2)
+    fail("it leaves " + std::to_string(ends.size()) + " openings, a hole in the side instead of a new end");
+  if (loops.size() != ends.size())
+    fail("the clipped surface has " + std::to_string(loops.size()) + " boundary loops, not the " +
+         std::to_string(ends.size()) + " ends");
+  out.ends = std::move(ends);
+  out.log.ends = static_cast<long>(out.ends.size());
   return out;
 }
 

@@ -15,6 +15,7 @@
 
 using gisim::geom::CavitySurface;
 using gisim::geom::check_surface;
+using gisim::geom::clip_cavity_end;
 using gisim::geom::repair_cavity_surface;
 using gisim::geom::SurfaceReport;
 using gisim::geom::TriSurface;
@@ -146,6 +147,17 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+double distance_to_plane(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& normal) {
+  return std::abs((p - origin).dot(normal.normalized()));
+}
+
+double max_end_distance(const CavitySurface& c, int end, const Eigen::Vector3d& origin, const Eigen::Vector3d& normal) {
+  double worst = 0.0;
+  for (int v : c.ends[end])
+    worst = std::max(worst, distance_to_plane(c.surface.vertices.row(v).transpose(), origin, normal));
+  return worst;
 }
 
 }  // namespace
@@ -373,4 +385,48 @@ TEST(SurfaceRepair, MoebiusBandIsRefused) {
   }
   const std::string error = error_of([&] { repair_cavity_surface(band, "moebius.obj"); });
   EXPECT_EQ(error.rfind("moebius.obj: cannot be oriented", 0), 0u) << error;
+}
+
+TEST(SurfaceRepair, ObliqueClipLeavesAFlatEndAndTheAnalyticArea) {
+  const CavitySurface c = repair_cavity_surface(tube(), "tube.stl");
+  // Through the axis at z = 7.5 cm, tilted 30 degrees: the kept wall reaches z = c -+ r tan 30.
+  const double height = 0.075, tilt = 30.0 * kPi / 180.0;
+  const Eigen::Vector3d origin(0.0, 0.0, height), normal(std::sin(tilt), 0.0, std::cos(tilt));
+  const CavitySurface clipped = clip_cavity_end(c, origin, normal, "tube.stl");
+  ASSERT_EQ(clipped.ends.size(), 2u);
+  EXPECT_EQ(clipped.log.ends, 2);
+  // End 0 is the bottom end as it was; end 1 the cut, which replaced the removed top end.
+  for (int v : clipped.ends[0]) EXPECT_EQ(clipped.surface.vertices(v, 2), 0.0);
+  EXPECT_LE(max_end_distance(clipped, 1, origin, normal), 1e-12);
+  for (long i = 0; i < clipped.surface.vertices.rows(); ++i)
+    EXPECT_LE((clipped.surface.vertices.row(i).transpose() - origin).dot(normal), 1e-12);
+  // The wall below a plane through the axis has the area of the wall below its height on the
+  // axis: 2 pi r c for the cylinder, 48 chords times c for the 48-gon prism.
+  EXPECT_NEAR(area(clipped.surface), 2.0 * kPi * kRadius * height, 0.01 * 2.0 * kPi * kRadius * height);
+  EXPECT_NEAR(area(clipped.surface), kAround * kChord * height, 1e-9 * kAround * kChord * height);
+  EXPECT_NEAR(closed_outward_volume(clipped), kPolygonArea * height, 1e-9 * kPolygonArea * height);
+}
+
+TEST(SurfaceRepair, ClipOfClosedSurfaceMakesOneEnd) {
+  const double radius = 0.03, height = 0.01;
+  const CavitySurface c = repair_cavity_surface(icosphere(4, radius), "sphere.ply");
+  const CavitySurface clipped = clip_cavity_end(c, {0.0, 0.0, height}, {0.0, 0.0, 1.0}, "sphere.ply");
+  ASSERT_EQ(clipped.ends.size(), 1u);
+  EXPECT_LE(max_end_distance(clipped, 0, {0.0, 0.0, height}, {0.0, 0.0, 1.0}), 1e-12);
+  // The ball below z = h, a cap of height R + h: pi (R + h)^2 (2R - h) / 3; the inscribed
+  // icosphere of level 4 encloses 0.2 % less.
+  const double cap = kPi * (radius + height) * (radius + height) * (2.0 * radius - height) / 3.0;
+  EXPECT_NEAR(closed_outward_volume(clipped), cap, 0.005 * cap);
+}
+
+TEST(SurfaceRepair, ClipThatMissesOrRemovesEverythingIsRefused) {
+  const CavitySurface c = repair_cavity_surface(tube(), "tube.stl");
+  const std::string misses = error_of([&] { clip_cavity_end(c, {0.0, 0.0, 0.2}, {0.0, 0.0, 1.0}, "tube.stl"); });
+  EXPECT_EQ(misses.rfind("tube.stl: ", 0), 0u) << misses;
+  EXPECT_NE(misses.find("does not cut"), std::string::npos) << misses;
+  const std::string all = error_of([&] { clip_cavity_end(c, {0.0, 0.0, -0.01}, {0.0, 0.0, 1.0}, "tube.stl"); });
+  EXPECT_NE(all.find("removes the whole surface"), std::string::npos) << all;
+  // Along the axis: the cut is two lines from end to end, which cross both ends.
+  const std::string along = error_of([&] { clip_cavity_end(c, {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, "tube.stl"); });
+  EXPECT_NE(along.find("crosses end"), std::string::npos) << along;
 }
