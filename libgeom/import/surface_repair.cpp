@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
@@ -197,7 +198,7 @@ std::vector<Polygon> cgal_polygons(const Triangles& faces) {
   return polygons;
 }
 
-// The mesh's vertices and faces, renumbered densely.
+// The mesh's vertices and faces, renumbered densely (the remesher leaves removed elements).
 TriSurface to_surface(const Mesh& mesh) {
   std::vector<int> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
   TriSurface s;
@@ -556,6 +557,65 @@ CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d
          std::to_string(ends.size()) + " ends");
   out.ends = std::move(ends);
   out.log.ends = static_cast<long>(out.ends.size());
+  return out;
+}
+
+CavitySurface remesh_cavity_surface(const CavitySurface& cavity, double edge_length, int iterations) {
+  const std::string name = "remesh_cavity_surface";
+  validate_surface(cavity.surface, name);
+  validate_ends(cavity, name);
+  if (!(edge_length > 0.0) || !std::isfinite(edge_length))
+    throw std::runtime_error(name + ": edge length " + number(edge_length) + " m (allowed: a finite length > 0)");
+  if (iterations < 1)
+    throw std::runtime_error(name + ": " + std::to_string(iterations) + " iterations (allowed: 1 or more)");
+  const std::vector<Point> points = cgal_points(cavity.surface.vertices);
+  const std::vector<Polygon> polygons = cgal_polygons(cavity.surface.faces);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    throw std::runtime_error(name + ": the surface is not an oriented 2-manifold (repair_cavity_surface makes one)");
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+
+  std::size_t end_edges = 0;
+  for (const auto& end : cavity.ends)
+    for (std::size_t i = 0; i < end.size(); ++i, ++end_edges) {
+      const auto [h, found] =
+          CGAL::halfedge(Mesh::Vertex_index(end[i]), Mesh::Vertex_index(end[(i + 1) % end.size()]), mesh);
+      if (!found || !CGAL::is_border_edge(h, mesh))
+        throw std::runtime_error(name + ": end loop edges are not boundary edges of the surface");
+    }
+  const auto halfedges = mesh.halfedges();
+  if (static_cast<std::size_t>(std::count_if(halfedges.begin(), halfedges.end(),
+                                             [&](Mesh::Halfedge_index h) { return mesh.is_border(h); })) != end_edges)
+    throw std::runtime_error(name + ": the surface has boundary edges that are not on its ends");
+
+  // The remesher treats boundary edges, here the ends, as constraints: it splits them at their
+  // midpoints and collapses them onto an endpoint but never flips them, and relaxation slides
+  // their vertices along the loop only, so every end vertex stays on the end's polyline and
+  // plane. Protecting them instead (protect_constraints) would keep the ends at their input
+  // spacing, including the very short edges a clip leaves where the plane passes near a vertex.
+  PMP::isotropic_remeshing(
+      mesh.faces(), edge_length, mesh,
+      CGAL::parameters::number_of_iterations(static_cast<unsigned>(iterations)).relax_constraints(true));
+  mesh.collect_garbage();
+
+  CavitySurface out;
+  out.log = cavity.log;
+  out.surface = to_surface(mesh);
+  Loops loops;
+  int touching = -1;
+  if (!boundary_loops(out.surface.faces, out.surface.vertices.rows(), loops, touching) ||
+      loops.size() != cavity.ends.size())
+    throw std::runtime_error(name + ": remeshing changed the surface's boundary");
+  // Each end is the new loop whose centroid is nearest its old one.
+  for (const auto& end : cavity.ends) {
+    const Eigen::Vector3d c = loop_centroid(cavity.surface.vertices, end);
+    auto nearest = std::min_element(loops.begin(), loops.end(), [&](const auto& a, const auto& b) {
+      return (loop_centroid(out.surface.vertices, a) - c).norm() < (loop_centroid(out.surface.vertices, b) - c).norm();
+    });
+    out.ends.push_back(*nearest);
+  }
+  if (out.ends.size() == 2 && out.ends[0] == out.ends[1])
+    throw std::runtime_error(name + ": remeshing changed the surface's boundary");
   return out;
 }
 

@@ -67,9 +67,13 @@ CavitySurface repair_cavity_surface(const TriSurface& raw, const std::string& so
 CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
                               const std::string& source);
 
-/// Isotropic remeshing (CGAL) to edge length about `edge_length` [m], the ends' loops first
-/// split to that length and then kept in place (their vertices stay on their planes), so a
-/// flat end stays flat. The result keeps the orientation and the ends (re-indexed).
+/// Isotropic remeshing (CGAL) to edge length about `edge_length` [m]. The ends' loops are
+/// remeshed along with the surface but only along themselves: their edges are split at
+/// midpoints and collapsed onto an endpoint, never flipped, and their vertices slide along the
+/// loop only, so every end vertex stays on its old loop's polyline and a flat end stays flat
+/// in its plane. The result keeps the orientation and the ends (re-indexed, in their order).
+/// Throws std::runtime_error when `edge_length` or `iterations` is not positive, or the
+/// surface's boundary is not exactly its ends.
 CavitySurface remesh_cavity_surface(const CavitySurface& cavity, double edge_length, int iterations = 3);
 
 }  // namespace gisim::geom

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "libgeom/checks/surface_checks.hpp"
@@ -16,6 +18,7 @@
 using gisim::geom::CavitySurface;
 using gisim::geom::check_surface;
 using gisim::geom::clip_cavity_end;
+using gisim::geom::remesh_cavity_surface;
 using gisim::geom::repair_cavity_surface;
 using gisim::geom::SurfaceReport;
 using gisim::geom::TriSurface;
@@ -429,4 +432,48 @@ TEST(SurfaceRepair, ClipThatMissesOrRemovesEverythingIsRefused) {
   // Along the axis: the cut is two lines from end to end, which cross both ends.
   const std::string along = error_of([&] { clip_cavity_end(c, {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, "tube.stl"); });
   EXPECT_NE(along.find("crosses end"), std::string::npos) << along;
+}
+
+TEST(SurfaceRepair, RemeshKeepsFlatEndsVolumeAndOrientation) {
+  const double bend = 0.25, target = 0.004;
+  const CavitySurface c = repair_cavity_surface(tube(bend), "bent.stl");
+  // Both ends cut 15 degrees off square to the centreline, 2 cm in from them.
+  auto tilted = [&](double s, double sign) {
+    const Eigen::Vector3d t = tangent(s, bend);
+    return Eigen::Vector3d(sign * (std::cos(0.26) * t + std::sin(0.26) * Eigen::Vector3d::UnitY().cross(t)));
+  };
+  const Eigen::Vector3d top_origin = centreline(kLength - 0.02, bend), top_normal = tilted(kLength - 0.02, 1.0);
+  const Eigen::Vector3d bottom_origin = centreline(0.02, bend), bottom_normal = tilted(0.02, -1.0);
+  const CavitySurface clipped =
+      clip_cavity_end(clip_cavity_end(c, top_origin, top_normal, "bent.stl"), bottom_origin, bottom_normal, "bent.stl");
+  ASSERT_EQ(clipped.ends.size(), 2u);
+  const double before = closed_outward_volume(clipped);
+
+  const CavitySurface remeshed = remesh_cavity_surface(clipped, target);
+  ASSERT_EQ(remeshed.ends.size(), 2u);
+  // The ends kept their order: the bottom (end 0) and the top cut (end 1).
+  EXPECT_LE(max_end_distance(remeshed, 0, bottom_origin, bottom_normal), 1e-9);
+  EXPECT_LE(max_end_distance(remeshed, 1, top_origin, top_normal), 1e-9);
+  EXPECT_NEAR(closed_outward_volume(remeshed), before, 0.01 * before);
+
+  std::set<std::pair<int, int>> edges;
+  for (long f = 0; f < remeshed.surface.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      edges.insert(std::minmax(remeshed.surface.faces(f, k), remeshed.surface.faces(f, (k + 1) % 3)));
+  long within = 0;
+  for (const auto& [a, b] : edges) {
+    const double length = (remeshed.surface.vertices.row(a) - remeshed.surface.vertices.row(b)).norm();
+    within += length >= 0.6 * target && length <= 1.5 * target;
+  }
+  const double fraction = static_cast<double>(within) / static_cast<double>(edges.size());
+  // The ends were remeshed too: the clips left loop edges as short as 0.04 mm.
+  for (const auto& end : remeshed.ends)
+    for (std::size_t i = 0; i < end.size(); ++i) {
+      const double length =
+          (remeshed.surface.vertices.row(end[i]) - remeshed.surface.vertices.row(end[(i + 1) % end.size()])).norm();
+      EXPECT_GE(length, 0.5 * target);
+      EXPECT_LE(length, 1.5 * target);
+    }
+  RecordProperty("edge_fraction_within_0.6_1.5", std::to_string(fraction));
+  EXPECT_GE(fraction, 0.97);  // 0.991 measured; 0.958 when the ends are protected
 }
