@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "libgeom/core/json_reader.hpp"
-#include "libgeom/stomach/stomach_layout.hpp"
+#include "libgeom/stomach/fill_state.hpp"
 
 namespace gisim::geom {
 
@@ -28,8 +28,12 @@ StomachParams read_stomach(JsonReader f) {
   p.cm_thickness = f.number("cm_thickness", between(1e-4, 0.02, "m"));
   p.lm_thickness = f.number("lm_thickness", between(1e-4, 0.02, "m"));
   p.fundus_cap_depth = f.number("fundus_cap_depth", between(1e-3, 0.2, "m"));
-  p.target_volume =
-      f.number("target_volume", p.target_volume, between(0.0, 0.01, "m^3 (0: keep the given semi-minor axes)"));
+  p.fill_volume = f.number("fill_volume", p.fill_volume, between(0.0, 0.01, "m^3 (0: the sections as given)"));
+  p.fill_wall = f.choice("fill_wall", to_string(p.fill_wall), {"constant", "conserve_volume"}) == "constant"
+                    ? FillWall::constant
+                    : FillWall::conserve_volume;
+  p.fill_axial_exponent = f.number("fill_axial_exponent", p.fill_axial_exponent,
+                                   between(0.0, 1.0, "(0: lengths kept, 1: isotropic growth)"));
   p.pylorus_plane = int(f.integer("pylorus_plane", p.pylorus_plane, 1, 14));
   std::vector<JsonReader> sections = f.objects("sections", 14, 14);
   for (std::size_t i = 0; i < sections.size(); ++i) {
@@ -40,6 +44,8 @@ StomachParams read_stomach(JsonReader f) {
     sec.semi_major = s.number("semi_major", between(1e-3, 0.2, "m"));
     sec.semi_minor = s.number("semi_minor", between(1e-3, 0.2, "m"));
     sec.cm_thickness = s.number("cm_thickness", p.cm_thickness, between(1e-4, 0.02, "m"));
+    sec.lm_thickness = s.number("lm_thickness", p.lm_thickness, between(1e-4, 0.02, "m"));
+    sec.distensibility = s.number("distensibility", sec.distensibility, between(0.0, 1.0, "(0: keeps its size)"));
     if (sec.semi_minor > sec.semi_major)
       s.fail("semi_minor",
              "exceeds semi_major = " + num(sec.semi_major) + "; the major axis must span lesser to greater curvature");
@@ -125,6 +131,8 @@ void apply_override(nlohmann::json& root, const std::string& file, const std::st
 
 }  // namespace
 
+std::string to_string(FillWall wall) { return wall == FillWall::constant ? "constant" : "conserve_volume"; }
+
 GeometryParams read_geometry_params(const std::string& path) { return read_geometry_params(path, {}); }
 
 GeometryParams read_geometry_params(const std::string& path, const std::vector<std::string>& overrides) {
@@ -136,7 +144,9 @@ GeometryParams read_geometry_params(const std::string& path, const std::vector<s
   f.choice("units", "m", {"m"});
   f.text("description", "");
   p.stomach = read_stomach(f.object("stomach"));
-  if (p.stomach.target_volume > 0) p.stomach = fit_cavity_volume(p.stomach, path);
+  const FilledStomach filled = fill_stomach(p.stomach, path);
+  p.stomach = filled.params;
+  p.fill = filled.state;
   p.esophagus = read_esophagus(f.object("esophagus"));
   p.mesh = read_mesh(f.object("mesh"));
   f.finish();

@@ -14,6 +14,16 @@ struct SectionParams {
   double semi_major = 0;    // in-plane semi-axis spanning lesser to greater curvature [m]
   double semi_minor = 0;    // semi-axis normal to the symmetry plane [m], <= semi_major
   double cm_thickness = 0;  // circular-muscle thickness at this plane [m] (defaults to the wall value)
+  double lm_thickness = 0;  // longitudinal-muscle thickness at this plane [m] (defaults to the wall value)
+  /// How much the section takes part in a fill state, in [0, 1]: its semi-axes scale by 1 + (lambda - 1) * this
+  /// for the lateral factor lambda (fill_stomach). 0 keeps its size (the pylorus), 1 distends fully (the fundus).
+  double distensibility = 0;
+};
+
+/// How the wall follows a fill state.
+enum class FillWall {
+  constant,        ///< every layer keeps its thickness
+  conserve_volume  ///< distensible wall thins (or thickens) so that the wall volume stays the same
 };
 
 struct StomachParams {
@@ -23,9 +33,27 @@ struct StomachParams {
   double fundus_cap_depth = 0;                 // height of the half-ellipsoid dome beyond plane 1 [m]
   double cm_thickness = 0.00275;               // circular muscle (inner layer) [m]
   double lm_thickness = 0.00275;               // longitudinal muscle (outer layer) [m]
-  /// When > 0, the semi-minor axes of the planes between plane 1 and the pylorus are scaled by one common factor so
-  /// that the cavity holds this volume [m^3] (a fill state); semi-major axes and lengths are kept.
-  double target_volume = 0;
+  /// Fill state: when > 0, fill_stomach maps the sections, the centerline and the fundus dome so that the design
+  /// cavity holds this volume [m^3]; 0 keeps them as given.
+  double fill_volume = 0;
+  FillWall fill_wall = FillWall::constant;
+  /// Lengths along the centerline of fully distensible parts scale by lambda^fill_axial_exponent: 0 keeps the
+  /// length, 1 grows them like the widths (isotropic).
+  double fill_axial_exponent = 0.5;
+};
+
+/// What the fill state did to the stomach as given (fill_stomach). With no fill asked for, every factor is 1 and
+/// every volume 0.
+struct FillState {
+  double requested_volume = 0;   ///< stomach.fill_volume [m^3]; 0: the sections as given
+  double given_volume = 0;       ///< design cavity volume of the sections as given [m^3]
+  double design_volume = 0;      ///< design cavity volume reached [m^3]
+  double lateral_factor = 1;     ///< lambda: a fully distensible section's semi-axes scale by it
+  double axial_factor = 1;       ///< lambda^fill_axial_exponent: fully distensible lengths scale by it
+  double centerline_factor = 1;  ///< new / given length of the centerline spline
+  double wall_factor = 1;        ///< a fully distensible section's CM and LM thicknesses scale by it
+  double given_wall_volume = 0;  ///< design volume of CM + LM from the apex to the pylorus plane, as given [m^3]
+  double wall_volume = 0;        ///< the same after the fill [m^3]
 };
 
 struct EsophagusLayerParams {
@@ -58,14 +86,18 @@ struct MeshParams {
 };
 
 struct GeometryParams {
-  std::string source;  // the file these came from, for messages
-  StomachParams stomach;
+  std::string source;     // the file these came from, for messages
+  StomachParams stomach;  // after the fill state, if one was asked for
+  FillState fill;
   EsophagusParams esophagus;
   MeshParams mesh;
 };
 
-/// Reads and validates a parameter file. Every error is a core::InputError
-/// "FILE: field 'a.b' = VALUE: what is allowed"; unknown keys are errors.
+/// "constant" or "conserve_volume", the file's names.
+std::string to_string(FillWall wall);
+
+/// Reads and validates a parameter file and applies its fill state (fill_stomach). Every error is a
+/// core::InputError "FILE: field 'a.b' = VALUE: what is allowed"; unknown keys are errors.
 GeometryParams read_geometry_params(const std::string& path);
 
 /// `key=value` overrides (dotted JSON path, value parsed as JSON, e.g. "mesh.size=0.004") are

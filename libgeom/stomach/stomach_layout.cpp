@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,7 +50,7 @@ StomachLayout::StomachLayout(const StomachParams& params, const std::string& sou
       semi_major_(plane_arc_lengths(params, centerline_.length()), collect(params, &SectionParams::semi_major), true),
       semi_minor_(plane_arc_lengths(params, centerline_.length()), collect(params, &SectionParams::semi_minor), true),
       cm_thickness_(plane_arc_lengths(params, centerline_.length()), collect(params, &SectionParams::cm_thickness)),
-      lm_thickness_(params.lm_thickness) {
+      lm_thickness_(plane_arc_lengths(params, centerline_.length()), collect(params, &SectionParams::lm_thickness)) {
   const auto s_planes = plane_arc_lengths(params, centerline_.length());
   for (std::size_t i = 0; i < params.sections.size(); ++i) {
     const auto& sec = params.sections[i];
@@ -66,7 +65,7 @@ StomachLayout::StomachLayout(const StomachParams& params, const std::string& sou
     pl.semi_major = sec.semi_major;
     pl.semi_minor = sec.semi_minor;
     pl.cm_thickness = sec.cm_thickness;
-    pl.lm_thickness = params.lm_thickness;
+    pl.lm_thickness = sec.lm_thickness;
     planes_.push_back(pl);
   }
 
@@ -76,9 +75,9 @@ StomachLayout::StomachLayout(const StomachParams& params, const std::string& sou
   for (int k = 0; k <= samples; ++k) {
     const double u = centerline_.length() * k / samples;
     const double s = cap_depth_ + u;
-    double wall = params.cm_thickness;
-    for (const auto& pl : planes_) wall = std::max(wall, pl.cm_thickness);
-    const double half_width = semi_major(s) + wall + params.lm_thickness;
+    double wall = params.cm_thickness + params.lm_thickness;
+    for (const auto& pl : planes_) wall = std::max(wall, pl.cm_thickness + pl.lm_thickness);
+    const double half_width = semi_major(s) + wall;
     const double kappa = std::abs(centerline_.curvature(u));
     if (half_width * kappa > 0.95) {
       int after = 1;
@@ -108,6 +107,7 @@ Eigen::Vector3d StomachLayout::major_axis(double s) const {
 
 double StomachLayout::semi_major(double s) const { return semi_major_.value(s); }
 double StomachLayout::cm_thickness(double s) const { return cm_thickness_.value(s); }
+double StomachLayout::lm_thickness(double s) const { return lm_thickness_.value(s); }
 
 SectionPlane StomachLayout::section_at(double s) const {
   SectionPlane p;
@@ -119,7 +119,7 @@ SectionPlane StomachLayout::section_at(double s) const {
   p.semi_major = semi_major(s);
   p.semi_minor = semi_minor(s);
   p.cm_thickness = cm_thickness(s);
-  p.lm_thickness = lm_thickness_;
+  p.lm_thickness = lm_thickness(s);
   return p;
 }
 double StomachLayout::semi_minor(double s) const { return semi_minor_.value(s); }
@@ -138,36 +138,38 @@ double StomachLayout::dome_angle(const Eigen::Vector3d& p) const {
   return std::atan2(-d.dot(p1.normal) / cap_depth_, -d.dot(p1.major_axis) / p1.semi_major);
 }
 
-StomachParams fit_cavity_volume(const StomachParams& params, const std::string& source) {
-  double k_min = 0, k_max = std::numeric_limits<double>::max();
-  const std::size_t scaled_end = static_cast<std::size_t>(params.pylorus_plane) - 1;  // planes 2 .. pylorus-1
-  for (std::size_t i = 1; i < scaled_end; ++i) {
-    k_min = std::max(k_min, 1e-3 / params.sections[i].semi_minor);
-    k_max = std::min(k_max, params.sections[i].semi_major / params.sections[i].semi_minor);
+double design_cavity_volume(const StomachLayout& layout) {
+  // Sections are normal to the centerline and centred on it, so the swept volume is the
+  // integral of the section area (the first moment about the centerline vanishes).
+  const double s1 = layout.plane(1).arc_length, s_end = layout.planes().back().arc_length;
+  const int n = 4000;
+  double volume = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = s1 + (s_end - s1) * (i + 0.5) / n;
+    volume += kPi * layout.semi_major(s) * layout.semi_minor(s) * (s_end - s1) / n;
   }
-  auto scaled = [&](double k) {
-    StomachParams p = params;
-    for (std::size_t i = 1; i < scaled_end; ++i) p.sections[i].semi_minor *= k;
-    return p;
-  };
-  auto volume = [&](double k) {
-    const StomachParams p = scaled(k);
-    return design_table1(StomachLayout(p, source), p, 0.0).cavity_volume;
-  };
-  const double v_min = volume(k_min), v_max = volume(k_max), target = params.target_volume;
-  if (target < v_min || target > v_max) {
-    std::ostringstream m;
-    m << source << ": stomach.target_volume = " << target << " m^3 is impossible for these sections: semi-minor axes "
-      << "between 1 mm and their semi-major axes give " << v_min << " to " << v_max << " m^3";
-    throw std::runtime_error(m.str());
+  const auto& p1 = layout.plane(1);
+  return volume + 2.0 / 3.0 * kPi * p1.semi_major * p1.semi_minor * layout.cap_depth();
+}
+
+double design_wall_volume(const StomachLayout& layout) {
+  const double s1 = layout.plane(1).arc_length, sp = layout.plane(layout.pylorus_plane()).arc_length;
+  const int n = 4000;
+  const double h = 1e-4;  // [m], the CAD's step for the wall's inclination
+  double volume = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = s1 + (sp - s1) * (i + 0.5) / n;
+    const double a = layout.semi_major(s), b = layout.semi_minor(s);
+    const double da = (layout.semi_major(s + h) - layout.semi_major(s - h)) / (2 * h);
+    const double db = (layout.semi_minor(s + h) - layout.semi_minor(s - h)) / (2 * h);
+    // A wall of normal thickness t crosses the section plane over t / cos(inclination), as the CAD builds it.
+    const double t = layout.cm_thickness(s) + layout.lm_thickness(s);
+    volume += kPi * ((a + t * std::sqrt(1 + da * da)) * (b + t * std::sqrt(1 + db * db)) - a * b) * (sp - s1) / n;
   }
-  // The volume grows monotonically with the factor: bisection is robust and cheap enough.
-  double lo = k_min, hi = k_max;
-  for (int it = 0; it < 60 && hi - lo > 1e-12 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (volume(mid) < target ? lo : hi) = mid;
-  }
-  return scaled(0.5 * (lo + hi));
+  // The dome's shells grow its semi-axes (plane 1's circle and the cap depth) by the wall at plane 1.
+  const auto& p1 = layout.plane(1);
+  const double a = p1.semi_major, c = layout.cap_depth(), t = p1.cm_thickness + p1.lm_thickness;
+  return volume + 2.0 / 3.0 * kPi * ((a + t) * (a + t) * (c + t) - a * a * c);
 }
 
 Table1Figures design_table1(const StomachLayout& layout, const StomachParams& params, double junction_angle) {
@@ -180,17 +182,7 @@ Table1Figures design_table1(const StomachLayout& layout, const StomachParams& pa
   t.greater_curvature = curve_length(dome, junction_angle, kPi, n) +
                         curve_length([&](double s) { return layout.greater_point(s); }, s1, sp, n);
   t.centerline = sp;
-  // Sections are normal to the centerline and centred on it, so the swept volume is the
-  // integral of the section area (the first moment about the centerline vanishes).
-  const double s_end = layout.planes().back().arc_length;
-  double volume = 0;
-  for (int i = 0; i < n; ++i) {
-    const double s = s1 + (s_end - s1) * (i + 0.5) / n;
-    volume += kPi * layout.semi_major(s) * layout.semi_minor(s) * (s_end - s1) / n;
-  }
-  const auto& p1 = layout.plane(1);
-  volume += 2.0 / 3.0 * kPi * p1.semi_major * p1.semi_minor * layout.cap_depth();
-  t.cavity_volume = volume;
+  t.cavity_volume = design_cavity_volume(layout);
   for (const auto& pl : layout.planes())
     if (pl.index <= layout.pylorus_plane()) t.widest_diameter = std::max(t.widest_diameter, 2 * pl.semi_major);
   const auto& pp = layout.plane(layout.pylorus_plane());

@@ -45,6 +45,7 @@ class StomachLayout {
   double semi_major(double s) const;           // interpolated cavity semi-axes between planes [m]
   double semi_minor(double s) const;
   double cm_thickness(double s) const;  // interpolated like the semi-axes [m]
+  double lm_thickness(double s) const;
   /// The section at any arc length between plane 1 and the last plane (index 0, no name):
   /// frame from the centerline, semi-axes and wall from the monotone profiles.
   SectionPlane section_at(double s) const;
@@ -61,8 +62,7 @@ class StomachLayout {
   double cap_depth_;
   int pylorus_plane_;
   std::vector<SectionPlane> planes_;
-  MonotoneProfile semi_major_, semi_minor_, cm_thickness_;
-  double lm_thickness_;
+  MonotoneProfile semi_major_, semi_minor_, cm_thickness_, lm_thickness_;
 };
 
 /// Table 1 of the paper: the figures the default model must reproduce.
@@ -80,15 +80,18 @@ struct Table1Figures {
   double cm_thickness = 0, lm_thickness = 0;  // [m]
 };
 
+/// Design cavity volume [m^3]: the swept section area from plane 1 to the last plane (midpoint quadrature in arc
+/// length, 4000 steps) plus the half-spheroid fundus dome.
+double design_cavity_volume(const StomachLayout& layout);
+
+/// Design volume of the wall (CM + LM) from the fundus apex to the pylorus plane [m^3]: the area between each
+/// section's cavity ellipse and the ellipse grown by the wall's reach in the section plane (thickness over the
+/// cosine of the wall's inclination to the plane), swept along the centerline (midpoint quadrature, 4000 steps),
+/// plus the dome's two half-spheroidal shells. The CAD's eccentricity and bend corrections are left out.
+double design_wall_volume(const StomachLayout& layout);
+
 /// The Table 1 figures of the construction curves (quadrature of the guide curves and of the
 /// swept section area, plus the fundus dome), before any CAD or meshing.
-/// Scales the semi-minor axes of the planes between plane 1 and the pylorus by one factor so that
-/// the design cavity volume equals params.target_volume (plane 1 carries the dome and stays
-/// circular; the pylorus and duodenum keep their size). Throws
-/// std::runtime_error naming `source` and the reachable range when no factor keeps every
-/// semi-minor axis within [1 mm, its semi-major axis].
-StomachParams fit_cavity_volume(const StomachParams& params, const std::string& source);
-
 /// `junction_angle`: dome angle psi of the cardia [rad] (EsophagusParams::junction_angle).
 Table1Figures design_table1(const StomachLayout& layout, const StomachParams& params, double junction_angle);
 

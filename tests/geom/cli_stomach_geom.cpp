@@ -216,7 +216,7 @@ TEST(StomachGeomToolErrors, BadParametersGiveOneLineErrorAndNoOutput) {
   fs::remove_all(out);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--set stomach.cm_thickness=-0.001", "field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"},
-      {"--set stomach.target_volume=0.003", "stomach.target_volume = 0.003 m^3 is impossible"},
+      {"--set stomach.fill_volume=0.009", "field 'stomach.fill_volume' = 0.009: allowed 0 (the sections as given) or "},
       {"--set stomach.sections[1].semi_major=1",
        "field 'stomach.sections[1]' = (missing): is not an object in the file"},
       {"--set stomach.fundus_cap_depth=0.3", "field 'stomach.fundus_cap_depth' = 0.3: allowed [0.001, 0.2] m"},
