@@ -32,7 +32,7 @@ void check_plain_name(const std::string& name) {
 struct Options {
   std::string params = GISIM_DEFAULT_PARAMS, out, model = "stomach", surface_format = "stl", name, set_file;
   std::vector<std::string> overrides;
-  double mesh_size = 0;
+  double mesh_size = 0, fill = 0;
   int threads = 0;
   bool quiet = false, design_only = false;
 };
@@ -46,6 +46,21 @@ void print_table1(const char* title, const Table1Figures& t) {
   std::printf("  widest diameter    %8.2f cm   (paper 9.5)\n", 100 * t.widest_diameter);
   std::printf("  pyloric diameter   %8.2f cm   (paper 1.6)\n", 100 * t.pyloric_diameter);
   std::printf("  CM / LM thickness  %6.3f / %.3f mm (paper 2.75 / 2.75)\n", 1e3 * t.cm_thickness, 1e3 * t.lm_thickness);
+}
+
+// The fill state as resolved, so that a run's log says which stomach it built.
+void print_fill(const GeometryParams& params) {
+  const FillState& f = params.fill;
+  if (f.requested_volume == 0) {
+    std::printf("fill: none (stomach.fill_volume 0: the sections as given)\n");
+    return;
+  }
+  std::printf(
+      "fill: %.4g m^3 = %.4g L requested, design volume %.6g L reached (sections as given %.4g L); lateral factor "
+      "%.4f, axial %.4f (exponent %.2g), centerline %.4f; wall %s x%.4f\n",
+      f.requested_volume, 1e3 * f.requested_volume, 1e3 * f.design_volume, 1e3 * f.given_volume, f.lateral_factor,
+      f.axial_factor, params.stomach.fill_axial_exponent, f.centerline_factor,
+      to_string(params.stomach.fill_wall).c_str(), f.wall_factor);
 }
 
 // The KEY=VALUE assignments of an overrides file {"mesh.size": 0.006, ...}, read strictly
@@ -75,6 +90,10 @@ int main(int argc, char** argv) {
   // Range-checked with mesh.size's own range and message, as an override.
   CLI::Option* mesh_size =
       app.add_option("--mesh-size", opt.mesh_size, "Target tetrahedron edge length [m]; overrides mesh.size");
+  CLI::Option* fill = app.add_option(
+      "--fill", opt.fill,
+      "Fill state: design cavity volume [m^3] (0.0015 = 1.5 L) the default anatomy is mapped to; overrides "
+      "stomach.fill_volume (0: the sections as given)");
   app.add_option("--set-file", opt.set_file,
                  "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
       ->check(CLI::ExistingFile);
@@ -104,6 +123,7 @@ int main(int argc, char** argv) {
     if (!opt.set_file.empty()) overrides = overrides_from_file(opt.set_file);
     overrides.insert(overrides.end(), opt.overrides.begin(), opt.overrides.end());
     if (mesh_size->count() > 0) overrides.push_back("mesh.size=" + nlohmann::json(opt.mesh_size).dump());
+    if (fill->count() > 0) overrides.push_back("stomach.fill_volume=" + nlohmann::json(opt.fill).dump());
     const GeometryParams params = read_geometry_params(opt.params, overrides);
     const ModelKind kind = model_kind_from_string(opt.model);
     if (app.count("--name") > 0) check_plain_name(opt.name);
@@ -122,6 +142,7 @@ int main(int argc, char** argv) {
           params.mesh.pylorus_refinement_radius, params.mesh.esophagus_size, params.mesh.algorithm.c_str(),
           opt.surface_format.c_str(), opt.out.empty() ? "(none)" : opt.out.c_str(), opt.name.c_str(), opt.threads,
           opt.set_file.empty() ? "" : ", set-file ", opt.set_file.c_str());
+    if (!opt.quiet) print_fill(params);
     if (opt.design_only) {
       if (!opt.quiet)
         print_table1("design figures (construction curves, no mesh):",

@@ -1,5 +1,6 @@
 #include "libgeom/io/model_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "libgeom/core/atomic_file.hpp"
@@ -18,6 +19,60 @@ nlohmann::json table1_json(const Table1Figures& t) {
           {"cm_thickness_m", t.cm_thickness},
           {"lm_thickness_m", t.lm_thickness}};
 }
+
+/// The fill state and the figures that bound its quality: the cavity volume on the mesh against the one asked
+/// for, each region's element quality, and the CM/LM thickness on the mesh against the design's, plane by plane.
+nlohmann::json fill_json(const GeometryParams& params, const Table1Figures& design, const MeshMeasurements* measured,
+                         const std::vector<RegionQuality>& quality) {
+  const FillState& fill = params.fill;
+  nlohmann::json j = {{"requested_volume_m3", fill.requested_volume},
+                      {"requested_volume_L", 1e3 * fill.requested_volume},
+                      {"design_volume_m3", design.cavity_volume},
+                      {"lateral_factor", fill.lateral_factor},
+                      {"axial_factor", fill.axial_factor},
+                      {"axial_exponent", params.stomach.fill_axial_exponent},
+                      {"centerline_factor", fill.centerline_factor},
+                      {"wall", to_string(params.stomach.fill_wall)},
+                      {"wall_factor", fill.wall_factor}};
+  if (fill.requested_volume > 0) {
+    j["given_design_volume_m3"] = fill.given_volume;
+    j["design_wall_volume_m3"] = {{"given", fill.given_wall_volume}, {"filled", fill.wall_volume}};
+  }
+  nlohmann::json q;
+  nlohmann::json regions = nlohmann::json::array();
+  for (const auto& r : quality)
+    regions.push_back({{"name", r.region}, {"gamma_min", r.gamma_min}, {"gamma_mean", r.gamma_mean}});
+  q["regions"] = regions;
+  if (measured != nullptr) {
+    const double wanted = fill.requested_volume > 0 ? fill.requested_volume : design.cavity_volume;
+    q["mesh_cavity_volume_m3"] = measured->table1.cavity_volume;
+    q["mesh_cavity_volume_relative_error"] = measured->table1.cavity_volume / wanted - 1.0;
+    nlohmann::json planes = nlohmann::json::array();
+    double worst = 0, cm_design = 0, cm_measured = 0, lm_design = 0, lm_measured = 0;
+    for (const auto& pm : measured->planes) {
+      if (pm.samples == 0) continue;
+      const SectionParams& sec = params.stomach.sections.at(static_cast<std::size_t>(pm.index - 1));
+      const double cm_error = pm.cm_mean / sec.cm_thickness - 1.0, lm_error = pm.lm_mean / sec.lm_thickness - 1.0;
+      worst = std::max({worst, std::abs(cm_error), std::abs(lm_error)});
+      cm_design += sec.cm_thickness;
+      cm_measured += pm.cm_mean;
+      lm_design += sec.lm_thickness;
+      lm_measured += pm.lm_mean;
+      planes.push_back({{"index", pm.index},
+                        {"cm_design_m", sec.cm_thickness},
+                        {"cm_measured_mean_m", pm.cm_mean},
+                        {"lm_design_m", sec.lm_thickness},
+                        {"lm_measured_mean_m", pm.lm_mean}});
+    }
+    q["thickness_planes"] = planes;
+    q["cm_mean_thickness_relative_error"] = cm_design > 0 ? cm_measured / cm_design - 1.0 : 0.0;
+    q["lm_mean_thickness_relative_error"] = lm_design > 0 ? lm_measured / lm_design - 1.0 : 0.0;
+    q["thickness_worst_plane_relative_error"] = worst;
+  }
+  j["quality"] = q;
+  return j;
+}
+
 }  // namespace
 
 Table1Figures paper_table1() {
@@ -73,6 +128,7 @@ nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const T
       "plane; both on the cavity wall in the symmetry plane y = 0. centerline: fundus apex to pylorus plane. "
       "thicknesses: mean point-to-surface distance over planes 3-10.";
   j["table1"] = t1;
+  if (kind != ModelKind::esophagus) j["fill"] = fill_json(params, design, measured, quality);
 
   nlohmann::json regions = nlohmann::json::array();
   for (std::size_t r = 0; r < quality.size(); ++r) {

@@ -20,7 +20,10 @@ struct NamedCheck {
 
 /// The report: resolved parameters' key figures, Table 1 (paper, design, measured, relative
 /// error), per-plane measurements, per-region mesh statistics and quality, surface checks,
-/// timings [s].
+/// timings [s]; for models with a stomach the "fill" block: the fill state (requested and design
+/// volume [m^3], lateral, axial, centerline and wall factors) and the figures that bound its
+/// quality (mesh cavity volume against the requested one, gamma min/mean per region, CM/LM
+/// thickness measured against design on the thickness planes).
 nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const Table1Figures& design,
                            const MeshMeasurements* measured, const CadModel& cad, const TetMesh& mesh,
                            const std::vector<RegionQuality>& quality, const std::vector<NamedCheck>& checks,

@@ -85,6 +85,30 @@ TEST_F(StomachGeomTool, LayerThicknessWithin5PercentAwayFromPylorus) {
   EXPECT_EQ(planes, 8);  // planes 3..10
 }
 
+// The default has no fill state: every factor 1, and the figures that bound a fill state's quality are there.
+TEST_F(StomachGeomTool, ReportStatesTheFillStateAndItsQualityFigures) {
+  const auto fill = load(root() / "stomach" / "report.json")["fill"];
+  EXPECT_EQ(fill["requested_volume_m3"].get<double>(), 0.0);
+  for (const char* factor : {"lateral_factor", "axial_factor", "centerline_factor", "wall_factor"})
+    EXPECT_EQ(fill[factor].get<double>(), 1.0) << factor;
+  EXPECT_EQ(fill["wall"], "constant");
+  const auto& q = fill["quality"];
+  ASSERT_EQ(q["regions"].size(), 2u);
+  for (const auto& r : q["regions"]) EXPECT_GT(r["gamma_min"].get<double>(), 0.0) << r["name"];
+  EXPECT_LT(std::abs(q["mesh_cavity_volume_relative_error"].get<double>()), 0.02);
+  EXPECT_EQ(q["thickness_planes"].size(), 8u);  // planes 3..10
+  EXPECT_LT(q["thickness_worst_plane_relative_error"].get<double>(), 0.05);
+}
+
+// --fill is an override of stomach.fill_volume, echoed in litres too.
+TEST(StomachGeomToolFill, FillIsEchoedInCubicMetresAndLitres) {
+  const ToolRun r = run_tool("--design-only --fill 0.0015");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fill: 0.0015 m^3 = 1.5 L requested, design volume 1.5 L reached"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("cavity volume         1.500 L"), std::string::npos) << r.output;
+}
+
 TEST_F(StomachGeomTool, EveryTetrahedronHasPositiveVolumeAsWritten) {
   // Read the raw element connectivity (read_msh reorients, which would hide inverted tets).
   GmshSession session(0);
@@ -216,7 +240,7 @@ TEST(StomachGeomToolErrors, BadParametersGiveOneLineErrorAndNoOutput) {
   fs::remove_all(out);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--set stomach.cm_thickness=-0.001", "field 'stomach.cm_thickness' = -0.001: allowed [0.0001, 0.02] m"},
-      {"--set stomach.fill_volume=0.009", "field 'stomach.fill_volume' = 0.009: allowed 0 (the sections as given) or "},
+      {"--fill 0.009", "field 'stomach.fill_volume' = 0.009: allowed 0 (the sections as given) or "},
       {"--set stomach.sections[1].semi_major=1",
        "field 'stomach.sections[1]' = (missing): is not an object in the file"},
       {"--set stomach.fundus_cap_depth=0.3", "field 'stomach.fundus_cap_depth' = 0.3: allowed [0.001, 0.2] m"},
