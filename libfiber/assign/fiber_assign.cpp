@@ -124,20 +124,25 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
       const SurfaceLocator surface(mesh.nodes, guide_surface);
       const SurfaceRayCaster rays(mesh.nodes, guide_surface);
       progress("guide curves: " + std::to_string(in.guide_curves->curves.size()) + " splines on surface " + gp.surface);
-      out.guide_curves = build_guide_curves(*in.guide_curves, planes, in.planes_path, centerline, surface, rays,
-                                            gp.surface, gp.sample_spacing, gp.max_control_point_offset);
+      out.guide_curve_limits = guide_curve_limits(gp, planes);
+      out.guide_curves =
+          build_guide_curves(*in.guide_curves, planes, in.planes_path, centerline, surface, rays, gp.surface,
+                             gp.sample_spacing, out.guide_curve_limits.max_control_point_offset);
     }
     const LongitudinalStats stats =
         assign_longitudinal_fibers(out.centroids, elements, out.guide_curves, wall, out.fiber, wall_normals);
     layer_fallbacks[r] = stats.fallbacks;
     out.max_guide_curve_distance = std::max(out.max_guide_curve_distance, stats.max_curve_distance);
-    if (stats.max_curve_distance > params.guide_curves.max_element_distance) {
+    const GuideCurveLimits& limits = out.guide_curve_limits;
+    if (stats.max_curve_distance > limits.max_element_distance) {
       const Eigen::Vector3d c = out.centroids.row(stats.farthest_element).transpose();
-      throw std::runtime_error(in.guide_curves->path + ": the guide curves do not cover layer '" + name +
-                               "': element " + std::to_string(stats.farthest_element) + " at (" + num(c(0)) + ", " +
-                               num(c(1)) + ", " + num(c(2)) + ") is " + num(stats.max_curve_distance) +
-                               " m from the nearest curve; allowed " + num(params.guide_curves.max_element_distance) +
-                               " m (" + in.params_path + " field 'guide_curves.max_element_distance')");
+      throw std::runtime_error(
+          in.guide_curves->path + ": the guide curves do not cover layer '" + name + "': element " +
+          std::to_string(stats.farthest_element) + " at (" + num(c(0)) + ", " + num(c(1)) + ", " + num(c(2)) + ") is " +
+          num(stats.max_curve_distance) + " m from the nearest curve; allowed " + num(limits.max_element_distance) +
+          " m (" + in.params_path + " field 'guide_curves.max_element_distance_factor' = " +
+          num(params.guide_curves.max_element_distance_factor) + " x the widest section's semi-major axis " +
+          num(limits.model_length) + " m in " + in.planes_path + ")");
     }
   }
 

@@ -36,6 +36,7 @@ struct FiberField {
   std::vector<GuideCurve> guide_curves;
   std::vector<LayerQuality> quality;      // one per mesh region
   double max_guide_curve_distance = 0.0;  // [m], LM centroids to their nearest curve
+  GuideCurveLimits guide_curve_limits;    // the limits the guide curves were held to [m]
 };
 
 /// Progress messages for a human (one line each, no newline).
@@ -45,7 +46,7 @@ using ProgressFn = std::function<void(const std::string&)>;
 /// fault when: a mesh region has no rule in the parameter file; a layer the planes-file model
 /// requires is missing; a surface a rule needs is missing; an esophagus rule meets a planes file
 /// without an esophagus block; guide curves are missing, miss the surface or leave an LM element
-/// farther than guide_curves.max_element_distance from every curve; activation bands overlap;
+/// farther than the element-distance limit (guide_curve_limits) from every curve; activation bands overlap;
 /// or a plane owns no element.
 FiberField assign_fibers(const FiberInputs& inputs, const ProgressFn& progress);
 

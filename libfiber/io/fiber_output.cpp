@@ -72,7 +72,11 @@ nlohmann::json fiber_report(const FiberField& field, const geom::PlanesFile& pla
     nlohmann::json curves = nlohmann::json::array();
     for (const GuideCurve& c : field.guide_curves)
       curves.push_back({{"name", c.name}, {"length", c.length}, {"samples", c.samples.rows()}});
-    j["guide_curves"] = {{"curves", curves}, {"max_element_distance", field.max_guide_curve_distance}};
+    j["guide_curves"] = {{"curves", curves},
+                         {"max_element_distance", field.max_guide_curve_distance},
+                         {"max_element_distance_allowed", field.guide_curve_limits.max_element_distance},
+                         {"max_control_point_offset_allowed", field.guide_curve_limits.max_control_point_offset},
+                         {"model_length", field.guide_curve_limits.model_length}};
   }
   return j;
 }

@@ -83,8 +83,10 @@ FiberParams read_fiber_params(const std::string& path) {
   JsonReader gc = r.object("guide_curves");
   p.guide_curves.surface = gc.text("surface");
   p.guide_curves.sample_spacing = gc.number("sample_spacing", core::positive("m", 1));
-  p.guide_curves.max_control_point_offset = gc.number("max_control_point_offset", core::positive("m", 1));
-  p.guide_curves.max_element_distance = gc.number("max_element_distance", core::positive("m", 1));
+  p.guide_curves.max_control_point_offset_factor =
+      gc.number("max_control_point_offset_factor", core::positive("(x the widest section's semi-major axis)", 10));
+  p.guide_curves.max_element_distance_factor =
+      gc.number("max_element_distance_factor", core::positive("(x the widest section's semi-major axis)", 10));
   gc.finish();
 
   r.finish();

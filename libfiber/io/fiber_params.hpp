@@ -34,11 +34,15 @@ struct ActivationParams {
   std::vector<std::string> layers;  // layers the planes activate
 };
 
+/// The distance limits are factors of the model's size (guide_curve_limits), so that they hold a small and a
+/// distended stomach alike.
 struct GuideCurveParams {
-  std::string surface;                    // mesh surface the control points are projected onto
-  double sample_spacing = 0.0;            // arc-length spacing of the tangent samples [m]
-  double max_control_point_offset = 0.0;  // explicit control points: farthest allowed from the surface [m]
-  double max_element_distance = 0.0;      // farthest allowed LM element centroid from its nearest curve [m]
+  std::string surface;          // mesh surface the control points are projected onto
+  double sample_spacing = 0.0;  // arc-length spacing of the tangent samples [m]
+  /// explicit control points: farthest allowed from the surface, over the widest section's semi-major axis
+  double max_control_point_offset_factor = 0.0;
+  /// farthest allowed LM element centroid from its nearest curve, over the widest section's semi-major axis
+  double max_element_distance_factor = 0.0;
 };
 
 struct FiberParams {

@@ -28,7 +28,8 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
     if (hit.distance > max_offset)
       throw std::runtime_error(file.path + ": field '" + field + ".point' lies " + num(hit.distance) +
                                " m from surface '" + surface_name + "'; allowed at most " + num(max_offset) +
-                               " m (guide_curves.max_control_point_offset)");
+                               " m (guide_curves.max_control_point_offset_factor x the widest section's semi-major "
+                               "axis)");
     return hit.point;
   }
   Eigen::Vector3d origin, tangent, major, minor;
@@ -59,6 +60,14 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
 }
 
 }  // namespace
+
+GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes) {
+  GuideCurveLimits limits;
+  for (const auto& p : planes.planes) limits.model_length = std::max(limits.model_length, p.semi_major);
+  limits.max_control_point_offset = params.max_control_point_offset_factor * limits.model_length;
+  limits.max_element_distance = params.max_element_distance_factor * limits.model_length;
+  return limits;
+}
 
 std::vector<GuideCurve> build_guide_curves(const GuideCurvesFile& file, const geom::PlanesFile& planes,
                                            const std::string& planes_path, const CenterlineProjector& centerline,

@@ -8,6 +8,7 @@
 
 #include "libfiber/geometry/centerline_projector.hpp"
 #include "libfiber/geometry/surface_locator.hpp"
+#include "libfiber/io/fiber_params.hpp"
 #include "libfiber/io/guide_curves_file.hpp"
 #include "libgeom/io/planes_file.hpp"
 
@@ -21,11 +22,22 @@ struct GuideCurve {
   double length = 0.0;           // [m]
 };
 
+/// The guide-curve limits of one model in metres.
+struct GuideCurveLimits {
+  double model_length = 0.0;              ///< the widest section's cavity semi-major axis [m]
+  double max_control_point_offset = 0.0;  ///< [m]
+  double max_element_distance = 0.0;      ///< [m]
+};
+
+/// The limits of `params` for the model of `planes`: each factor times the largest semi_major of its planes, the
+/// cavity's widest half-width, which grows with the stomach as the spacing of its guide curves does.
+GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes);
+
 /// Places the control points of every curve of `file` on the projection surface, given as
 /// `surface` (closest points, for explicit points) and `rays` (ray hits, for parametric points;
 /// see guide_curves_file.hpp),
 /// fits the splines and samples them every `sample_spacing` metres (at least 8 samples).
-/// `max_control_point_offset` [m] bounds how far an explicit point may lie from the surface.
+/// `max_control_point_offset` [m] (GuideCurveLimits) bounds how far an explicit point may lie from the surface.
 /// Throws std::runtime_error naming the guide-curve file and field when a plane index does not
 /// exist in `planes` (`planes_path`), a ray misses the surface (`surface_name`), an explicit
 /// point is too far from it, two consecutive control points coincide, or a curve does not
