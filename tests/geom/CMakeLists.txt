@@ -3,7 +3,8 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 # Unit tests of libgeom: one binary (linking Gmsh/VTK/CGAL once keeps the build short).
 file(GLOB GEOM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_geom ${GEOM_TEST_SOURCES})
-target_link_libraries(test_geom PRIVATE gisim_geom GTest::gtest_main)
+# gisim_fiber too: the fill-state tests bound the LM fibers of the meshes they build.
+target_link_libraries(test_geom PRIVATE gisim_geom gisim_fiber GTest::gtest_main)
 target_compile_definitions(test_geom PRIVATE GISIM_DATA_DIR="${GISIM_DATA_DIR}")
 gtest_discover_tests(test_geom DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
