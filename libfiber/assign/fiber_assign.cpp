@@ -124,7 +124,7 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
       const SurfaceLocator surface(mesh.nodes, guide_surface);
       const SurfaceRayCaster rays(mesh.nodes, guide_surface);
       progress("guide curves: " + std::to_string(in.guide_curves->curves.size()) + " splines on surface " + gp.surface);
-      out.guide_curve_limits = guide_curve_limits(gp, planes);
+      out.guide_curve_limits = guide_curve_limits(gp, planes, in.planes_path, rays, gp.surface);
       out.guide_curves =
           build_guide_curves(*in.guide_curves, planes, in.planes_path, centerline, surface, rays, gp.surface,
                              gp.sample_spacing, out.guide_curve_limits.max_control_point_offset);
@@ -141,8 +141,8 @@ FiberField assign_fibers(const FiberInputs& in, const ProgressFn& progress) {
           std::to_string(stats.farthest_element) + " at (" + num(c(0)) + ", " + num(c(1)) + ", " + num(c(2)) + ") is " +
           num(stats.max_curve_distance) + " m from the nearest curve; allowed " + num(limits.max_element_distance) +
           " m (" + in.params_path + " field 'guide_curves.max_element_distance_factor' = " +
-          num(params.guide_curves.max_element_distance_factor) + " x the widest section's semi-major axis " +
-          num(limits.model_length) + " m in " + in.planes_path + ")");
+          num(params.guide_curves.max_element_distance_factor) + " x the outer half-width " + num(limits.model_length) +
+          " m of the widest plane " + std::to_string(limits.widest_plane) + " of " + in.planes_path + ")");
     }
   }
 

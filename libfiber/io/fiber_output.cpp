@@ -76,7 +76,8 @@ nlohmann::json fiber_report(const FiberField& field, const geom::PlanesFile& pla
                          {"max_element_distance", field.max_guide_curve_distance},
                          {"max_element_distance_allowed", field.guide_curve_limits.max_element_distance},
                          {"max_control_point_offset_allowed", field.guide_curve_limits.max_control_point_offset},
-                         {"model_length", field.guide_curve_limits.model_length}};
+                         {"model_length", field.guide_curve_limits.model_length},
+                         {"model_length_plane", field.guide_curve_limits.widest_plane}};
   }
   return j;
 }

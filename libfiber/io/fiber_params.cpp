@@ -84,9 +84,9 @@ FiberParams read_fiber_params(const std::string& path) {
   p.guide_curves.surface = gc.text("surface");
   p.guide_curves.sample_spacing = gc.number("sample_spacing", core::positive("m", 1));
   p.guide_curves.max_control_point_offset_factor =
-      gc.number("max_control_point_offset_factor", core::positive("(x the widest section's semi-major axis)", 10));
+      gc.number("max_control_point_offset_factor", core::positive("(x the widest section's outer half-width)", 10));
   p.guide_curves.max_element_distance_factor =
-      gc.number("max_element_distance_factor", core::positive("(x the widest section's semi-major axis)", 10));
+      gc.number("max_element_distance_factor", core::positive("(x the widest section's outer half-width)", 10));
   gc.finish();
 
   r.finish();

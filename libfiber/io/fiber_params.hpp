@@ -39,9 +39,9 @@ struct ActivationParams {
 struct GuideCurveParams {
   std::string surface;          // mesh surface the control points are projected onto
   double sample_spacing = 0.0;  // arc-length spacing of the tangent samples [m]
-  /// explicit control points: farthest allowed from the surface, over the widest section's semi-major axis
+  /// explicit control points: farthest allowed from the surface, over the widest section's outer half-width
   double max_control_point_offset_factor = 0.0;
-  /// farthest allowed LM element centroid from its nearest curve, over the widest section's semi-major axis
+  /// farthest allowed LM element centroid from its nearest curve, over the widest section's outer half-width
   double max_element_distance_factor = 0.0;
 };
 

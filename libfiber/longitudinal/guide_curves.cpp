@@ -28,8 +28,8 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
     if (hit.distance > max_offset)
       throw std::runtime_error(file.path + ": field '" + field + ".point' lies " + num(hit.distance) +
                                " m from surface '" + surface_name + "'; allowed at most " + num(max_offset) +
-                               " m (guide_curves.max_control_point_offset_factor x the widest section's semi-major "
-                               "axis)");
+                               " m (guide_curves.max_control_point_offset_factor x the widest section's outer "
+                               "half-width)");
     return hit.point;
   }
   Eigen::Vector3d origin, tangent, major, minor;
@@ -61,9 +61,22 @@ Eigen::Vector3d place_control_point(const ControlPointSpec& cp, const std::strin
 
 }  // namespace
 
-GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes) {
+GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes,
+                                    const std::string& planes_path, const SurfaceRayCaster& rays,
+                                    const std::string& surface_name) {
   GuideCurveLimits limits;
-  for (const auto& p : planes.planes) limits.model_length = std::max(limits.model_length, p.semi_major);
+  const geom::SectionPlane* widest = nullptr;
+  for (const auto& p : planes.planes)
+    if (widest == nullptr || p.semi_major > widest->semi_major) widest = &p;
+  if (widest == nullptr) throw std::runtime_error(planes_path + ": field 'planes': no plane to size the model by");
+  Eigen::Vector3d hit;
+  if (!rays.first_hit(widest->origin, widest->major_axis, hit))
+    throw std::runtime_error(planes_path + ": field 'planes[" + std::to_string(widest->index - 1) +
+                             "]': the ray from the widest plane's origin along its major axis does not reach "
+                             "surface '" +
+                             surface_name + "', whose distance sizes the guide-curve limits");
+  limits.widest_plane = widest->index;
+  limits.model_length = (hit - widest->origin).norm();
   limits.max_control_point_offset = params.max_control_point_offset_factor * limits.model_length;
   limits.max_element_distance = params.max_element_distance_factor * limits.model_length;
   return limits;

@@ -24,14 +24,20 @@ struct GuideCurve {
 
 /// The guide-curve limits of one model in metres.
 struct GuideCurveLimits {
-  double model_length = 0.0;              ///< the widest section's cavity semi-major axis [m]
+  int widest_plane = 0;                   ///< index of the plane with the largest semi_major
+  double model_length = 0.0;              ///< that section's outer half-width: cavity semi-major axis plus wall [m]
   double max_control_point_offset = 0.0;  ///< [m]
   double max_element_distance = 0.0;      ///< [m]
 };
 
-/// The limits of `params` for the model of `planes`: each factor times the largest semi_major of its planes, the
-/// cavity's widest half-width, which grows with the stomach as the spacing of its guide curves does.
-GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes);
+/// The limits of `params` for one model: each factor times the model length, the distance from the origin of the
+/// widest plane of `planes` (largest semi_major) along its major axis to the guide-curve surface (`rays`, named
+/// `surface_name`). The LM lies within the wall under the curves, so its distance to them grows with the
+/// cavity's width and with the wall, and so does this length (the default stomach: 47.5 + 5.5 mm).
+/// Throws std::runtime_error naming `planes_path` when that ray misses the surface.
+GuideCurveLimits guide_curve_limits(const GuideCurveParams& params, const geom::PlanesFile& planes,
+                                    const std::string& planes_path, const SurfaceRayCaster& rays,
+                                    const std::string& surface_name);
 
 /// Places the control points of every curve of `file` on the projection surface, given as
 /// `surface` (closest points, for explicit points) and `rays` (ray hits, for parametric points;

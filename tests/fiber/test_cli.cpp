@@ -191,8 +191,10 @@ TEST(Cli, GuideCurvePointFarFromTheSurfaceIsRejected) {
   const std::string out = fresh_out("curve_far_point");
   const CliResult r = fiber_assign(standard_args(bad, out), "curve_far_point");
   expect_one_line_error(r, "field 'curves[1].control_points[3].point' lies 0.473");
-  // The tube's cavity radius 0.02 m is its widest semi-major axis: 0.21 of it.
-  EXPECT_NE(r.err.find("allowed at most 0.0042 m (guide_curves.max_control_point_offset_factor"), std::string::npos)
+  // 0.189 of the tube's outer radius, 27 mm less the facets' sagitta.
+  EXPECT_NE(r.err.find("allowed at most 0.0051"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" m (guide_curves.max_control_point_offset_factor x the widest section's outer half-width)"),
+            std::string::npos)
       << r.err;
   EXPECT_TRUE(nothing_written(out));
 }
@@ -217,12 +219,13 @@ TEST(Cli, GuideCurvesThatLeaveTheLayerUncoveredAreRejected) {
   const std::string out = fresh_out("curves_one_side");
   const CliResult r = fiber_assign(standard_args(bad, out), "curves_one_side");
   expect_one_line_error(r, "the guide curves do not cover layer 'LM'");
-  EXPECT_NE(r.err.find("allowed 0.01684 m (" + default_params() +
-                       " field 'guide_curves.max_element_distance_factor' = 0.842 x the widest section's semi-major "
-                       "axis 0.02 m in " +
-                       f.planes + ")"),
+  // 0.755 of the tube's outer radius, 27 mm less the facets' sagitta.
+  EXPECT_NE(r.err.find("allowed 0.0203"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" m (" + default_params() + " field 'guide_curves.max_element_distance_factor' = 0.755 x the " +
+                       "outer half-width 0.02"),
             std::string::npos)
       << r.err;
+  EXPECT_NE(r.err.find(" m of the widest plane 1 of " + f.planes + ")"), std::string::npos) << r.err;
   EXPECT_TRUE(nothing_written(out));
 }
 

@@ -96,6 +96,16 @@ TEST(DefaultStomach, LongitudinalFibersFollowTheCenterlineDirectionInTheWallP95U
   EXPECT_LT(p95, 10.0);
 }
 
+// data/fibers.json's factors give the default stomach (outer half-width 47.5 + 5.5 mm at plane 3) the fixed limits of
+// before: 10 mm for control points, 40 mm for elements.
+TEST(DefaultStomach, GuideCurveLimitsAreTheFormerFixedOnes) {
+  const auto& g = default_stomach_report().at("guide_curves");
+  EXPECT_EQ(g.at("model_length_plane").get<int>(), 3);
+  EXPECT_NEAR(g.at("max_control_point_offset_allowed").get<double>(), 0.01, 0.005 * 0.01);
+  EXPECT_NEAR(g.at("max_element_distance_allowed").get<double>(), 0.04, 0.005 * 0.04);
+  EXPECT_LT(g.at("max_element_distance").get<double>(), g.at("max_element_distance_allowed").get<double>());
+}
+
 TEST(DefaultStomach, EveryMuscleElementHasAUnitFiber) {
   for (const std::string name : {"CM", "LM"}) {
     const auto& l = layer(name);

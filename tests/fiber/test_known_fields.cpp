@@ -230,31 +230,22 @@ TEST(GuideCurve, SplineThroughHelixPointsHasEqualSpacingAndTheHelixTangent) {
   EXPECT_LT(worst_tangent, 1.0) << "interior tangent angle to the helix [deg]";
 }
 
-TEST(GuideCurveLimits, AreTheFactorsTimesTheWidestSemiMajorAxis) {
-  geom::PlanesFile planes;
-  for (double a : {0.012, 0.061, 0.03}) {
-    geom::SectionPlane p;
-    p.semi_major = a;
-    planes.planes.push_back(p);
-  }
+// The tube's widest section (all are alike: plane 1) reaches the outer surface at its outer radius, to the
+// facets' sagitta (2.5 mm facets on a 27 mm circle: under 0.03 mm).
+TEST(GuideCurveLimits, AreTheFactorsTimesTheWidestSectionsOuterHalfWidth) {
+  const MeshFiles files = tube_files(work_dir(), TubeShape{});
+  const geom::TetMesh mesh = geom::read_msh(files.mesh);
+  const geom::PlanesFile planes = geom::read_planes_file(files.planes);
+  const SurfaceRayCaster rays(mesh.nodes, surface_triangles(mesh, {"outer"}, files.mesh, "test"));
   GuideCurveParams params;
   params.max_control_point_offset_factor = 0.2;
   params.max_element_distance_factor = 0.8;
-  const GuideCurveLimits limits = guide_curve_limits(params, planes);
-  EXPECT_DOUBLE_EQ(limits.model_length, 0.061);
-  EXPECT_DOUBLE_EQ(limits.max_control_point_offset, 0.2 * 0.061);
-  EXPECT_DOUBLE_EQ(limits.max_element_distance, 0.8 * 0.061);
-}
-
-// data/fibers.json's factors give the default stomach (widest semi-major axis 47.5 mm) the fixed limits of before:
-// 10 mm for control points, 40 mm for elements.
-TEST(GuideCurveLimits, DefaultFactorsGiveTheDefaultStomachTheFormerFixedLimits) {
-  const geom::GeometryParams geometry = geom::read_geometry_params(std::string(GISIM_DATA_DIR) + "/stomach.json");
-  const geom::StomachLayout layout(geometry.stomach, geometry.source);
-  const geom::PlanesFile planes = geom::make_planes_file(layout, geometry, geom::ModelKind::stomach);
-  const GuideCurveLimits limits = guide_curve_limits(read_fiber_params(default_params()).guide_curves, planes);
-  EXPECT_NEAR(limits.max_control_point_offset, 0.01, 0.003 * 0.01);
-  EXPECT_NEAR(limits.max_element_distance, 0.04, 0.003 * 0.04);
+  const GuideCurveLimits limits = guide_curve_limits(params, planes, files.planes, rays, "outer");
+  const double outer_radius = TubeShape{}.outer_radius;
+  EXPECT_EQ(limits.widest_plane, 1);
+  EXPECT_NEAR(limits.model_length, outer_radius, 3e-5);
+  EXPECT_DOUBLE_EQ(limits.max_control_point_offset, 0.2 * limits.model_length);
+  EXPECT_DOUBLE_EQ(limits.max_element_distance, 0.8 * limits.model_length);
 }
 
 }  // namespace
