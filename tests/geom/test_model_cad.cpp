@@ -41,6 +41,7 @@ GeometryParams straight_stomach(double mesh_size) {
     s.position = i / 13.0;
     s.semi_major = s.semi_minor = kRadius;
     s.cm_thickness = kCm;
+    s.lm_thickness = kLm;
     p.stomach.sections.push_back(s);
   }
   p.mesh.size = mesh_size;

@@ -28,6 +28,7 @@ StomachParams torus_stomach(double R, double angle, double a) {
     s.position = i / 13.0;
     s.semi_major = s.semi_minor = a;
     s.cm_thickness = p.cm_thickness;
+    s.lm_thickness = p.lm_thickness;
     p.sections.push_back(s);
   }
   return p;
