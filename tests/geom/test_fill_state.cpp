@@ -202,12 +202,13 @@ struct Reference {
 
 // The bounds, as fractions of the reference.
 constexpr double kVolumeTolerance = 0.02;  // mesh cavity volume against the requested one (the issue's)
-constexpr double kGammaMinFraction = 0.3;  // one tet; the old 250 mL stomach had 0.009 (3 mm mesh)
+constexpr double kGammaMinFraction = 0.3;  // one tet; the old scaling's 250 mL: 0.017 / 0.013 (0.05 / 0.09)
 constexpr double kGammaMeanFraction = 0.97;
 constexpr double kThicknessMean = 0.03;  // planes 3-10 mean, measured against design (default: -1.2%)
 constexpr double kThicknessWorstPlane = 0.05;
 // LM fibers: the angle to the axis grows with the dome's and body's bulge (the wall leans away from the axis);
-// the old 250 mL stomach had 1.57 times the default's P95. Projected into the wall it is the fiber's own turn.
+// projected into the wall it is the fiber's own turn. The old scaling's 250 mL: 56.1 deg (1.55 x), in the wall
+// 18.3 deg (4.0 x).
 constexpr double kLmAxisP95Factor = 1.3;
 constexpr double kLmInWallP95Factor = 1.25;
 
