@@ -230,5 +230,23 @@ TEST(GuideCurve, SplineThroughHelixPointsHasEqualSpacingAndTheHelixTangent) {
   EXPECT_LT(worst_tangent, 1.0) << "interior tangent angle to the helix [deg]";
 }
 
+// The tube's widest section (all are alike: plane 1) reaches the outer surface at its outer radius, to the
+// facets' sagitta (2.5 mm facets on a 27 mm circle: under 0.03 mm).
+TEST(GuideCurveLimits, AreTheFactorsTimesTheWidestSectionsOuterHalfWidth) {
+  const MeshFiles files = tube_files(work_dir(), TubeShape{});
+  const geom::TetMesh mesh = geom::read_msh(files.mesh);
+  const geom::PlanesFile planes = geom::read_planes_file(files.planes);
+  const SurfaceRayCaster rays(mesh.nodes, surface_triangles(mesh, {"outer"}, files.mesh, "test"));
+  GuideCurveParams params;
+  params.max_control_point_offset_factor = 0.2;
+  params.max_element_distance_factor = 0.8;
+  const GuideCurveLimits limits = guide_curve_limits(params, planes, files.planes, rays, "outer");
+  const double outer_radius = TubeShape{}.outer_radius;
+  EXPECT_EQ(limits.widest_plane, 1);
+  EXPECT_NEAR(limits.model_length, outer_radius, 3e-5);
+  EXPECT_DOUBLE_EQ(limits.max_control_point_offset, 0.2 * limits.model_length);
+  EXPECT_DOUBLE_EQ(limits.max_element_distance, 0.8 * limits.model_length);
+}
+
 }  // namespace
 }  // namespace gisim::fiber::test
