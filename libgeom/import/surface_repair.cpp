@@ -12,6 +12,7 @@
 #include <Eigen/SparseLU>
 
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -452,15 +453,77 @@ CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d
       d[i] = 0.0;
     }
   }
-  // An end the plane crosses would merge with the cut into one loop that is not flat; one that
-  // lies in the plane (a second clip by the same plane) is the cut.
+  // A plane normal to a bent tube near one end may cross the tube again far from it (a J-shaped
+  // stomach's body): only the crossing nearest `origin` is cut, and only what lies beyond it,
+  // reached from it without crossing the plane, is removed.
+  const long face_count = in.faces.rows();
+  std::vector<char> has_negative(face_count, 0), has_positive(face_count, 0);
+  for (long f = 0; f < face_count; ++f)
+    for (int c = 0; c < 3; ++c) {
+      has_negative[f] |= d[in.faces(f, c)] < 0.0;
+      has_positive[f] |= d[in.faces(f, c)] > 0.0;
+    }
+  std::unordered_map<std::uint64_t, std::vector<long>> edge_faces;
+  for (long f = 0; f < face_count; ++f)
+    for (int c = 0; c < 3; ++c) edge_faces[undirected_key(in.faces(f, c), in.faces(f, (c + 1) % 3))].push_back(f);
+  auto neighbours = [&](long f, auto&& visit) {
+    for (int c = 0; c < 3; ++c)
+      for (long g : edge_faces[undirected_key(in.faces(f, c), in.faces(f, (c + 1) % 3))])
+        if (g != f) visit(g);
+  };
+  // The parts beyond the plane: faces with a vertex above it, joined across shared edges; one
+  // per crossing of the tube, since below-plane faces separate them. The part whose rim (its
+  // vertices on the plane and its crossed edges' cut points) centres nearest the origin is the
+  // one cut off.
+  std::vector<int> part(face_count, -1);
+  int parts = 0, nearest_part = -1;
+  double nearest = std::numeric_limits<double>::max();
+  for (long f0 = 0; f0 < face_count; ++f0) {
+    if (!has_positive[f0] || part[f0] >= 0) continue;
+    Eigen::Vector3d rim = Eigen::Vector3d::Zero();
+    long rim_points = 0;
+    std::vector<long> stack{f0};
+    part[f0] = parts;
+    while (!stack.empty()) {
+      const long f = stack.back();
+      stack.pop_back();
+      for (int c = 0; c < 3; ++c) {
+        const int a = in.faces(f, c), b = in.faces(f, (c + 1) % 3);
+        if (d[a] == 0.0) rim += row(vertices, a), ++rim_points;
+        if (d[a] * d[b] < 0.0)
+          rim += row(vertices, a) + d[a] / (d[a] - d[b]) * (row(vertices, b) - row(vertices, a)), ++rim_points;
+      }
+      neighbours(f, [&](long g) {
+        if (has_positive[g] && part[g] < 0) part[g] = parts, stack.push_back(g);
+      });
+    }
+    const double distance = rim_points > 0 ? (rim / static_cast<double>(rim_points) - origin).norm()
+                                           : std::numeric_limits<double>::max() / 2;
+    if (distance < nearest) nearest = distance, nearest_part = parts;
+    ++parts;
+  }
+  std::vector<char> removed(face_count, 0);
+  auto cut_here = [&](long f) { return nearest_part >= 0 && part[f] == nearest_part && has_negative[f]; };
+  for (long f = 0; f < face_count; ++f) removed[f] = nearest_part >= 0 && part[f] == nearest_part && !has_negative[f];
+
+  // An end the cut crosses would merge with it into one loop that is not flat; an end beyond the
+  // cut goes with the removed part, one that lies in the plane (a second clip by the same plane)
+  // is the cut, and any other is kept.
   std::vector<char> end_kept(cavity.ends.size());
-  for (std::size_t e = 0; e < cavity.ends.size(); ++e) {
-    const auto& end = cavity.ends[e];
-    end_kept[e] = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] < 0.0; });
-    const bool removed = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] > 0.0; });
-    const bool in_plane = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] == 0.0; });
-    if (!end_kept[e] && !removed && !in_plane) fail("it crosses end " + std::to_string(e) + " of the surface");
+  {
+    std::vector<char> touches_cut(vertices.rows(), 0), touches_kept(vertices.rows(), 0);
+    for (long f = 0; f < face_count; ++f)
+      for (int c = 0; c < 3; ++c) {
+        if (removed[f] || cut_here(f)) touches_cut[in.faces(f, c)] = 1;
+        if (!removed[f]) touches_kept[in.faces(f, c)] = 1;
+      }
+    for (std::size_t e = 0; e < cavity.ends.size(); ++e) {
+      const auto& end = cavity.ends[e];
+      const bool in_plane = std::all_of(end.begin(), end.end(), [&](int v) { return d[v] == 0.0; });
+      const bool beyond = std::all_of(end.begin(), end.end(), [&](int v) { return !touches_kept[v]; });
+      end_kept[e] = std::none_of(end.begin(), end.end(), [&](int v) { return touches_cut[v]; });
+      if (!end_kept[e] && !beyond && !in_plane) fail("it crosses end " + std::to_string(e) + " of the surface");
+    }
   }
   const long input_count = vertices.rows();
   std::vector<Eigen::Vector3d> cut_points;
@@ -483,6 +546,11 @@ CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d
     return i < input_count ? row(vertices, i) : cut_points[static_cast<std::size_t>(i - input_count)];
   };
   for (long f = 0; f < in.faces.rows(); ++f) {
+    if (removed[f]) continue;
+    if (!cut_here(f)) {
+      if (has_negative[f] || has_positive[f]) faces.push_back({in.faces(f, 0), in.faces(f, 1), in.faces(f, 2)});
+      continue;
+    }
     std::vector<int> kept;
     bool below = false;
     for (int c = 0; c < 3; ++c) {
@@ -508,8 +576,12 @@ CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d
   all.topRows(input_count) = vertices;
   for (std::size_t i = 0; i < cut_points.size(); ++i)
     all.row(input_count + static_cast<long>(i)) = cut_points[i].transpose();
+  // The cut's own vertices: its new points and the snapped vertices of the faces it crosses.
   std::vector<char> on_plane(all.rows(), 1);
-  for (long i = 0; i < input_count; ++i) on_plane[i] = d[i] == 0.0;
+  for (long i = 0; i < input_count; ++i) on_plane[i] = 0;
+  for (long f = 0; f < face_count; ++f)
+    if (cut_here(f) || removed[f])
+      for (int c = 0; c < 3; ++c) on_plane[in.faces(f, c)] |= d[in.faces(f, c)] == 0.0;
 
   // The old index of each kept vertex, to carry the surviving ends over.
   std::vector<int> new_index(all.rows(), -1);

@@ -55,15 +55,17 @@ struct CavitySurface {
 CavitySurface repair_cavity_surface(const TriSurface& raw, const std::string& source,
                                     const SurfaceRepairOptions& options = {});
 
-/// Cuts `cavity` by the plane through `origin` with unit `normal` and keeps the part on the
-/// side the normal points away from ((p - origin) . normal <= 0), so that the cut leaves a flat
-/// end loop, which becomes one of the result's ends; an existing end entirely on the removed side
-/// is removed with it, and the cut takes its place in `ends` (else it is appended). Vertices
+/// Cuts `cavity` by the plane through `origin` with unit `normal` where the plane crosses it
+/// nearest `origin`, and removes what lies beyond that crossing ((p - origin) . normal > 0,
+/// reached from it without crossing the plane), so that the cut leaves a flat end loop, which
+/// becomes one of the result's ends; other crossings of the plane (a bent tube's far side) are
+/// left whole. An existing end beyond the cut is removed with it, and the cut takes its place
+/// in `ends` (else it is appended). Vertices
 /// within 1e-3 of the mean edge length of the plane are first moved onto it, so that the cut
 /// leaves no needle triangles; the end loop's vertices lie on the plane to rounding.
 /// Throws std::runtime_error naming `source` when the plane does not cut the surface in exactly
-/// one closed loop (it misses, removes everything, cuts in two loops, crosses an existing end
-/// or would leave a third opening).
+/// one closed loop where it cuts (it misses, removes everything, crosses an existing end or
+/// would leave a third opening).
 CavitySurface clip_cavity_end(const CavitySurface& cavity, const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
                               const std::string& source);
 
