@@ -29,6 +29,10 @@ constexpr double kSampleSpacing = 0.001;
 constexpr int kMinIntervals = 200;
 // A closed end's apex settles in a few steps (apex_step); this many at most.
 constexpr int kApexSteps = 10;
+/// Passes that refit the centerline through the centroids of sections normal to it, and the
+/// fraction of its length at each end where no section is cut (a closed dome's tip is too small).
+constexpr int kSectionPasses = 2;
+constexpr double kSectionMargin = 0.03;
 constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d vertex(const TriSurface& s, int v) { return s.vertices.row(v).transpose(); }
@@ -497,7 +501,26 @@ Centerline tube_centerline(const TriSurface& surface, const TubeEnds& ends, cons
   auto& end_dir = end[1].normal;
   if (start_dir && start_dir->dot(points[1] - points[0]) < 0) *start_dir = -*start_dir;
   if (end_dir && end_dir->dot(points.back() - points[points.size() - 2]) < 0) *end_dir = -*end_dir;
-  return fit_centerline(points, start_dir, end_dir, source);
+  // The level curves lean where the tube narrows as it bends, which pulls their centroids toward
+  // the outside of the bend; sections normal to a centerline do not lean, so the centroids of
+  // the sections normal to the first fit, fitted again, are closer to the axis. Sections closer
+  // to a closed end's apex than their own radius cut obliquely across its dome and are left
+  // out: the spline runs from the apex to the first full section.
+  Centerline centerline = fit_centerline(points, start_dir, end_dir, source);
+  for (int pass = 0; pass < kSectionPasses; ++pass) {
+    std::vector<Eigen::Vector3d> refined{points.front()};
+    const double length = centerline.length;
+    for (int i = 1; i <= levels; ++i) {
+      const double s = length * (kSectionMargin + (1 - 2 * kSectionMargin) * i / (levels + 1));
+      const LoopRegion section = loop_region(fit_section(surface, centerline, s, source).loop);
+      const double radius = std::sqrt(section.area / kPi);
+      if ((!start_dir && s < radius) || (!end_dir && length - s < radius)) continue;
+      refined.push_back(section.centroid);
+    }
+    refined.push_back(points.back());
+    centerline = fit_centerline(refined, start_dir, end_dir, source);
+  }
+  return centerline;
 }
 
 FittedSection fit_section(const TriSurface& surface, const Centerline& centerline, double s, const std::string& source,
