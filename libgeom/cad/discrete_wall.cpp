@@ -4,7 +4,11 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "libgeom/cad/gmsh_session.hpp"
 #include "libgeom/mesh/msh_io.hpp"
@@ -23,6 +27,36 @@ double enclosed_volume(const Points3& nodes, const std::vector<std::pair<const T
       v += sign * a.dot(b.cross(c)) / 6.0;
     }
   return v;
+}
+
+/// The tets of the prisms between a shell (node indices bottom_offset + faces) and its offset
+/// (top_offset + faces), three per prism, split by Dompierre et al.'s rule (1999, "How to
+/// subdivide pyramids, prisms and hexahedra into tetrahedra"): every quadrilateral side is cut by
+/// the diagonal through its lowest-numbered node, which both prisms sharing it agree on, so the
+/// tets conform without a mesher; and the layer gets no slivers, which a Delaunay mesher makes
+/// between two shells whose nodes sit right above each other.
+Tets prism_tets(const Triangles& faces, int bottom_offset, int top_offset) {
+  // Prism nodes 0-2 bottom, 3-5 top (3 above 0); each row maps node k to the first slot, keeping
+  // the prism's orientation-free symmetry.
+  static constexpr int kRotation[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3}, {2, 0, 1, 5, 3, 4},
+                                          {3, 5, 4, 0, 2, 1}, {4, 3, 5, 1, 0, 2}, {5, 4, 3, 2, 1, 0}};
+  Tets tets(3 * faces.rows(), 4);
+  for (long f = 0; f < faces.rows(); ++f) {
+    std::array<int, 6> node{};
+    for (int k = 0; k < 3; ++k) node[k] = bottom_offset + faces(f, k), node[k + 3] = top_offset + faces(f, k);
+    const int lowest = static_cast<int>(std::min_element(node.begin(), node.end()) - node.begin());
+    std::array<int, 6> v{};
+    for (int k = 0; k < 6; ++k) v[k] = node[kRotation[lowest][k]];
+    if (std::min(v[1], v[5]) < std::min(v[2], v[4])) {
+      tets.row(3 * f) << v[0], v[1], v[2], v[5];
+      tets.row(3 * f + 1) << v[0], v[1], v[5], v[4];
+    } else {
+      tets.row(3 * f) << v[0], v[1], v[2], v[4];
+      tets.row(3 * f + 1) << v[0], v[4], v[2], v[5];
+    }
+    tets.row(3 * f + 2) << v[0], v[4], v[5], v[3];
+  }
+  return tets;
 }
 
 Triangles shifted(const Triangles& t, int offset) {
@@ -62,6 +96,25 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
   for (const auto& end : shells.ends) {
     cm_rings.push_back(end_ring(end.loop, 0, ni, nodes, end.outward_normal));
     lm_rings.push_back(end_ring(end.loop, ni, 2 * ni, nodes, end.outward_normal));
+  }
+  // A prism whose tets disagree in orientation is twisted: the offset there moved one corner
+  // past another, which no split mends.
+  for (const auto& [bottom, top] : {std::pair{0, ni}, std::pair{ni, 2 * ni}}) {
+    const Tets tets = prism_tets(shells.cavity.faces, bottom, top);
+    for (long f = 0; f < shells.cavity.faces.rows(); ++f) {
+      int positive = 0;
+      for (int k = 0; k < 3; ++k) {
+        const auto& t = tets.row(3 * f + k);
+        positive += tet_signed_volume(nodes.row(t(0)), nodes.row(t(1)), nodes.row(t(2)), nodes.row(t(3))) > 0;
+      }
+      if (positive != 0 && positive != 3) {
+        const Eigen::Vector3d c = nodes.row(bottom + shells.cavity.faces(f, 0));
+        std::ostringstream m;
+        m << "the wall's " << (bottom == 0 ? "CM" : "LM") << " layer twists near (" << c.x() << ", " << c.y() << ", "
+          << c.z() << ") m: the cavity surface turns there too sharply for the wall's thickness";
+        throw std::runtime_error(m.str());
+      }
+    }
   }
   const Triangles cavity = shells.cavity.faces, interface = shifted(shells.cavity.faces, ni),
                   outer = shifted(shells.cavity.faces, 2 * ni);
@@ -140,11 +193,18 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
       caps.push_back(cap);
       cad.surfaces.push_back({end_names[e], {cm_ring, lm_ring}});
     }
-    // Gmsh tetrahedralises built-in-kernel volumes, not discrete ones: bound them by surface
-    // loops of the discrete surfaces, which keep their triangles.
-    const int cm = gmsh::model::geo::addVolume({gmsh::model::geo::addSurfaceLoop(cm_boundary)});
-    const int lm = gmsh::model::geo::addVolume({gmsh::model::geo::addSurfaceLoop(lm_boundary)});
-    gmsh::model::geo::synchronize();
+    auto add_tets = [&](int volume, const Tets& t) {
+      std::vector<std::size_t> element_tags, node_tags;
+      for (long e = 0; e < t.rows(); ++e) {
+        element_tags.push_back(next_element++);
+        for (int k = 0; k < 4; ++k) node_tags.push_back(static_cast<std::size_t>(t(e, k)) + 1);
+      }
+      gmsh::model::mesh::addElementsByType(volume, 4, element_tags, node_tags);
+    };
+    const int cm = gmsh::model::addDiscreteEntity(3, -1, cm_boundary);
+    add_tets(cm, prism_tets(shells.cavity.faces, 0, ni));
+    const int lm = gmsh::model::addDiscreteEntity(3, -1, lm_boundary);
+    add_tets(lm, prism_tets(shells.cavity.faces, ni, 2 * ni));
     cad.regions = {{"CM", {cm}}, {"LM", {lm}}};
     cad.surfaces.insert(cad.surfaces.begin(),
                         {{"cavity", {s_cavity}}, {"CM_LM_interface", {s_interface}}, {"outer", {s_outer}}});
@@ -164,8 +224,8 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
   return cad;
 }
 
-TetMesh mesh_discrete_wall(const CadModel& cad, const MeshParams& mesh, int threads) {
-  gmsh_call("meshing the discrete wall", [&] {
+TetMesh mesh_discrete_wall(const CadModel& cad) {
+  gmsh_call("naming the discrete wall's groups", [&] {
     int group = 1;
     for (const auto& r : cad.regions) {
       gmsh::model::addPhysicalGroup(3, r.tags, group);
@@ -175,13 +235,6 @@ TetMesh mesh_discrete_wall(const CadModel& cad, const MeshParams& mesh, int thre
       gmsh::model::addPhysicalGroup(2, s.tags, group);
       gmsh::model::setPhysicalName(2, group++, s.name);
     }
-    gmsh::option::setNumber("Mesh.Algorithm3D", mesh.algorithm == "hxt" ? 10 : 1);
-    gmsh::option::setNumber("Mesh.Optimize", 0);
-    gmsh::option::setNumber("Mesh.OptimizeThreshold", 0.45);
-    gmsh::option::setNumber("Mesh.ElementOrder", 1);
-    if (threads > 0) gmsh::option::setNumber("General.NumThreads", threads);
-    gmsh::model::mesh::generate(3);
-    for (int pass = 0; pass < mesh.optimize_passes; ++pass) gmsh::model::mesh::optimize("", false, 4);
   });
   return tet_mesh_of_current_model("gisim imported stomach wall");
 }

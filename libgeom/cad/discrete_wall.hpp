@@ -1,7 +1,8 @@
 #pragma once
 // The wall of an imported cavity surface as a Gmsh model of discrete entities: its shells'
-// triangles are the boundary mesh as they are (no CAD, no surface remeshing), and Gmsh fills
-// the two layers with tetrahedra that conform to them.
+// triangles are the boundary mesh as they are (no CAD, no surface remeshing), and each layer is
+// the prisms between two shells, split into tetrahedra: one element through each layer's
+// thickness, like the parametric model's at its usual sizes.
 
 #include <string>
 #include <vector>
@@ -19,13 +20,12 @@ namespace gisim::geom {
 /// (the layers' end rings, e.g. "duodenal_end") and "cavity_end" (the discs that close the fluid
 /// space at the ends, triangulated about every `disc_edge` metres). Shared loops are discrete
 /// curves, so the layers meet node to node. region_volumes and cavity_volume are those the
-/// triangles enclose [m^3].
+/// triangles enclose [m^3]. The layers' tets are in the model too (three per prism, split so
+/// that neighbouring prisms share their faces' diagonals).
 CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::string>& end_names, double disc_edge);
 
-/// Tetrahedralises the current model built by build_discrete_wall with Gmsh's 3D Delaunay (or
-/// HXT, mesh.algorithm), keeping the boundary triangles, then mesh.optimize_passes quality
-/// passes; one physical group per region and named surface. threads = 0 lets Gmsh choose.
-/// Returns the mesh (validated, tets positively oriented).
-TetMesh mesh_discrete_wall(const CadModel& cad, const MeshParams& mesh, int threads);
+/// Names the current model's regions and surfaces (one physical group each, as generate_mesh
+/// does) and returns its mesh (validated, tets positively oriented).
+TetMesh mesh_discrete_wall(const CadModel& cad);
 
 }  // namespace gisim::geom

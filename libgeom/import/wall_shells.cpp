@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,9 +24,9 @@ Eigen::Vector3d face_normal(const TriSurface& s, long f) {
 }
 
 /// Best-fit plane of a loop (least squares through its vertices), normal oriented out of the
-/// cavity: away from the cavity's vertex centroid.
-WallEnd fit_end(const TriSurface& cavity, const std::vector<int>& loop, const Eigen::Vector3d& cavity_centroid,
-                const std::string& source) {
+/// cavity: away from the faces along the loop (a J-shaped cavity's centroid may lie on
+/// either side of an end's plane).
+WallEnd fit_end(const TriSurface& cavity, const std::vector<int>& loop, const std::string& source) {
   WallEnd end;
   end.loop = loop;
   for (int i : loop) end.origin += vertex(cavity, i);
@@ -36,7 +40,18 @@ WallEnd fit_end(const TriSurface& cavity, const std::vector<int>& loop, const Ei
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
   end.outward_normal = eig.eigenvectors().col(0);
-  if (end.outward_normal.dot(end.origin - cavity_centroid) < 0) end.outward_normal = -end.outward_normal;
+  std::vector<char> on_loop(static_cast<std::size_t>(cavity.vertices.rows()), 0);
+  for (int i : loop) on_loop[i] = 1;
+  double side = 0;
+  for (long f = 0; f < cavity.faces.rows(); ++f) {
+    int touching = 0;
+    for (int k = 0; k < 3; ++k) touching += on_loop[cavity.faces(f, k)];
+    if (touching == 0 || touching == 3) continue;
+    for (int k = 0; k < 3; ++k)
+      if (!on_loop[cavity.faces(f, k)])
+        side += (vertex(cavity, cavity.faces(f, k)) - end.origin).dot(end.outward_normal);
+  }
+  if (side > 0) end.outward_normal = -end.outward_normal;
   for (int i : loop) {
     const double off = std::abs((vertex(cavity, i) - end.origin).dot(end.outward_normal));
     if (off > 1e-6 * size) {
@@ -59,8 +74,7 @@ WallShells grow_wall_shells(const CavitySurface& cavity, double cm_thickness, do
   out.cm_thickness = cm_thickness;
   out.lm_thickness = lm_thickness;
   out.cavity = s;
-  const Eigen::Vector3d centroid = s.vertices.colwise().mean().transpose();
-  for (const auto& loop : cavity.ends) out.ends.push_back(fit_end(s, loop, centroid, source));
+  for (const auto& loop : cavity.ends) out.ends.push_back(fit_end(s, loop, source));
 
   // Angle-weighted vertex normals: unlike area weights they do not lean toward a vertex's
   // larger faces, which a segmentation's irregular facets would turn into a ripple.
@@ -74,17 +88,39 @@ WallShells grow_wall_shells(const CavitySurface& cavity, double cm_thickness, do
                             e2 = (vertex(s, l) - vertex(s, i)).normalized();
       normals.row(i) += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * nf.transpose();
       neighbours[i].push_back(j);
+      neighbours[j].push_back(i);
     }
   }
-  std::vector<int> end_of(static_cast<std::size_t>(n), -1);
-  for (std::size_t e = 0; e < out.ends.size(); ++e)
-    for (int i : out.ends[e].loop) end_of[i] = static_cast<int>(e);
+  // Every shell must end in its end's plane, so there the normals lie in it; the turn from the
+  // surface's own normal is spread over a band inward of each end (four wall thicknesses along
+  // the surface: a J-shaped cavity's body may come as close to an end's plane in space), so
+  // neighbouring vertices' offsets do not shear the layer's prisms into each other where the
+  // surface meets the end's plane obliquely.
+  const double band = 4 * (cm_thickness + lm_thickness);
+  std::vector<std::vector<double>> from_end;  // per end: distance along the edges from its loop [m]
+  for (const auto& end : out.ends) {
+    std::vector<double> dist(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    for (int i : end.loop) dist[i] = 0, queue.push({0.0, i});
+    while (!queue.empty()) {
+      const auto [d, i] = queue.top();
+      queue.pop();
+      if (d > dist[i] || d > band) continue;
+      for (int j : neighbours[i]) {
+        const double dj = d + (vertex(s, j) - vertex(s, i)).norm();
+        if (dj < dist[j]) dist[j] = dj, queue.push({dj, j});
+      }
+    }
+    from_end.push_back(std::move(dist));
+  }
   auto constrain = [&](Points3& field) {
     for (long i = 0; i < n; ++i) {
       Eigen::Vector3d v = field.row(i).transpose();
-      if (end_of[i] >= 0) {
-        const Eigen::Vector3d& e = out.ends[end_of[i]].outward_normal;
-        v -= v.dot(e) * e;
+      for (std::size_t e = 0; e < out.ends.size(); ++e) {
+        if (from_end[e][i] >= band) continue;
+        const double w = from_end[e][i] / band;
+        v -= (1 - w) * v.dot(out.ends[e].outward_normal) * out.ends[e].outward_normal;
       }
       field.row(i) = v.normalized().transpose();
     }
@@ -138,9 +174,10 @@ Triangles end_ring(const std::vector<int>& loop, int inner_offset, int outer_off
   for (int i = 0; i < m; ++i) {
     const int a = inner_offset + loop[i], b = inner_offset + loop[(i + 1) % m];
     const int c = outer_offset + loop[(i + 1) % m], d = outer_offset + loop[i];
-    // Split each quad along its shorter diagonal, for the better of the two triangle pairs.
-    const bool ac = (nodes.row(a) - nodes.row(c)).norm() <= (nodes.row(b) - nodes.row(d)).norm();
-    if (ac)
+    // The diagonal through the quad's lowest-numbered node: the split the layer's prisms use
+    // (build_discrete_wall), so these triangles are faces of its tets.
+    const int lowest = std::min({a, b, c, d});
+    if (lowest == a || lowest == c)
       t.row(2 * i) << a, b, c, t.row(2 * i + 1) << a, c, d;
     else
       t.row(2 * i) << a, b, d, t.row(2 * i + 1) << b, c, d;

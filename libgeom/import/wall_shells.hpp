@@ -30,15 +30,17 @@ struct WallShells {
 /// along its angle-weighted normal, smoothed `normal_smoothing` times over its neighbours so a
 /// segmentation's facet noise does not roughen the shells, and lengthened by 1 / (mean cosine
 /// to its faces' normals) so the normal distance to the cavity's faces is the thickness where
-/// the surface bends; an end loop's normals are projected into the end's plane so every shell
-/// ends in the same plane. Throws std::runtime_error naming `source` when an end is not flat
+/// the surface bends; near an end the normals turn into the end's plane (fully at the end loop,
+/// blending back to the surface's own over four wall thicknesses inward), so every shell ends
+/// in the same plane. Throws std::runtime_error naming `source` when an end is not flat
 /// (a loop vertex farther than 1e-6 of the loop's size from its best-fit plane) or a shell
 /// folds over (an offset face whose normal turns by more than 90 degrees from its cavity face).
 WallShells grow_wall_shells(const CavitySurface& cavity, double cm_thickness, double lm_thickness,
                             const std::string& source, int normal_smoothing = 3);
 
 /// The quadrilateral strip between two loops of equal length in one plane (ring i of `inner`
-/// to ring i of `outer`), split into triangles with normals along `normal`: a layer's end face.
+/// to ring i of `outer`), each quad split by the diagonal through its lowest-numbered node (as
+/// the layer's prisms are), triangle normals along `normal`: a layer's end face.
 /// Vertex indices refer to inner_offset + loop[i] and outer_offset + loop[i].
 Triangles end_ring(const std::vector<int>& loop, int inner_offset, int outer_offset, const Points3& nodes,
                    const Eigen::Vector3d& normal);

@@ -64,8 +64,7 @@ TEST(DiscreteWall, EllipticTubeLayersHaveClosedFormVolumesAndClosedBoundaries) {
 
   const GmshSession session(0, 1);
   const CadModel cad = build_discrete_wall(shells, {"fundus_end", "duodenal_end"}, edge);
-  MeshParams mp;
-  const TetMesh mesh = mesh_discrete_wall(cad, mp, 1);
+  const TetMesh mesh = mesh_discrete_wall(cad);
   ASSERT_EQ(mesh.region_names.size(), 2u);
 
   // The polygon of 40 vertices inscribed in the ellipse holds 0.41% less area (1 - sin(2pi/40) /
