@@ -1,4 +1,5 @@
-// stomach-geom: builds the stomach (and esophagus) solid model from a parameter file, meshes it
+// stomach-geom: builds the stomach (and esophagus) solid model from a parameter file, or the
+// stomach from a segmented cavity surface (--cavity-surface), meshes it
 // with linear tetrahedra, checks it, measures it against the paper's Table 1 and writes the mesh,
 // planes, report and surfaces into one output folder. The work is libgeom's (build_model,
 // write_model_outputs); this file parses, validates, echoes and reports.
@@ -30,9 +31,11 @@ void check_plain_name(const std::string& name) {
 }
 
 struct Options {
-  std::string params = GISIM_DEFAULT_PARAMS, out, model = "stomach", surface_format = "stl", name, set_file;
-  std::vector<std::string> overrides;
+  std::string params = GISIM_DEFAULT_PARAMS, out, model = "stomach", surface_format = "stl", name;
+  std::vector<std::string> set_files, overrides;
   double mesh_size = 0, fill = 0;
+  ImportOptions import;
+  std::vector<double> fundus_hint;
   int threads = 0;
   bool quiet = false, design_only = false;
 };
@@ -75,6 +78,12 @@ std::vector<std::string> overrides_from_file(const std::string& path) {
   return out;
 }
 
+std::string set_files_echo(const std::vector<std::string>& files) {
+  std::string echo;
+  for (const auto& f : files) echo += ", set-file " + f;
+  return echo;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,11 +103,29 @@ int main(int argc, char** argv) {
       "--fill", opt.fill,
       "Fill state: design cavity volume [m^3] (0.0015 = 1.5 L) the default anatomy is mapped to; overrides "
       "stomach.fill_volume (0: the sections as given)");
-  app.add_option("--set-file", opt.set_file,
-                 "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset)")
+  app.add_option("--set-file", opt.set_files,
+                 "JSON object of overrides {\"KEY\": VALUE, ...}, applied before --set (e.g. a pipeline preset; "
+                 "repeatable, applied in order)")
       ->check(CLI::ExistingFile);
   app.add_option("--set", opt.overrides,
                  "Override any parameter, KEY=VALUE with a dotted path, e.g. stomach.cm_thickness=0.003 (repeatable)");
+  app.add_option("--cavity-surface", opt.import.cavity_surface,
+                 "Grow the stomach from this segmented cavity surface (STL, OBJ or PLY; closed, or open at its two "
+                 "ends) instead of the parametric sections")
+      ->check(CLI::ExistingFile);
+  app.add_option("--surface-scale", opt.import.scale,
+                 "Factor from the cavity surface's units to metres (0.001 for millimetres)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-hole-diameter", opt.import.max_hole_diameter,
+                 "Openings of the cavity surface narrower than this are holes and are filled; wider ones are its "
+                 "ends [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--fundus-end", opt.fundus_hint,
+                 "X,Y,Z [m]: the cavity surface's end nearest this point is the fundus (default: the higher end)")
+      ->expected(3)
+      ->delimiter(',');
   app.add_option("--surface-format", opt.surface_format, "Format of the exported surfaces")
       ->check(CLI::IsMember({"stl", "stl-ascii", "obj", "ply"}))
       ->capture_default_str();
@@ -120,12 +147,25 @@ int main(int argc, char** argv) {
   try {
     // 2. Read and validate the parameters.
     std::vector<std::string> overrides;
-    if (!opt.set_file.empty()) overrides = overrides_from_file(opt.set_file);
+    for (const auto& file : opt.set_files) {
+      const auto from_file = overrides_from_file(file);
+      overrides.insert(overrides.end(), from_file.begin(), from_file.end());
+    }
     overrides.insert(overrides.end(), opt.overrides.begin(), opt.overrides.end());
     if (mesh_size->count() > 0) overrides.push_back("mesh.size=" + nlohmann::json(opt.mesh_size).dump());
     if (fill->count() > 0) overrides.push_back("stomach.fill_volume=" + nlohmann::json(opt.fill).dump());
     const GeometryParams params = read_geometry_params(opt.params, overrides);
     const ModelKind kind = model_kind_from_string(opt.model);
+    const bool imported = !opt.import.cavity_surface.empty();
+    if (imported && kind != ModelKind::stomach)
+      throw std::runtime_error("--cavity-surface grows the stomach alone: --model must be stomach, not " + opt.model);
+    if (imported && params.stomach.fill_volume > 0)
+      throw std::runtime_error(
+          "--fill (stomach.fill_volume) maps the parametric anatomy; a --cavity-surface is taken "
+          "as segmented, at its own fill");
+    if (imported && opt.design_only)
+      throw std::runtime_error("--design-only checks the parametric sections; a --cavity-surface has none to check");
+    if (!opt.fundus_hint.empty()) opt.import.fundus_hint = {opt.fundus_hint[0], opt.fundus_hint[1], opt.fundus_hint[2]};
     if (app.count("--name") > 0) check_plain_name(opt.name);
     if (opt.name.empty()) opt.name = opt.model;
     const StomachLayout layout(params.stomach, params.source);
@@ -137,12 +177,16 @@ int main(int argc, char** argv) {
     if (!opt.quiet)
       std::printf(
           "stomach-geom: params %s, model %s, mesh size %.4g m (pylorus x%.2f within %.3g m, esophagus %.4g m), "
-          "%s, surfaces %s, out %s, name %s, threads %d%s%s\n",
+          "%s, surfaces %s, out %s, name %s, threads %d%s\n",
           params.source.c_str(), opt.model.c_str(), params.mesh.size, params.mesh.pylorus_size_factor,
           params.mesh.pylorus_refinement_radius, params.mesh.esophagus_size, params.mesh.algorithm.c_str(),
           opt.surface_format.c_str(), opt.out.empty() ? "(none)" : opt.out.c_str(), opt.name.c_str(), opt.threads,
-          opt.set_file.empty() ? "" : ", set-file ", opt.set_file.c_str());
-    if (!opt.quiet) print_fill(params);
+          set_files_echo(opt.set_files).c_str());
+    if (!opt.quiet && !imported) print_fill(params);
+    if (!opt.quiet && imported)
+      std::printf("stomach-geom: cavity surface %s, scale %.6g to m, holes below %.4g m filled, fundus end %s\n",
+                  opt.import.cavity_surface.c_str(), opt.import.scale, opt.import.max_hole_diameter,
+                  opt.fundus_hint.empty() ? "the higher one" : "nearest --fundus-end");
     if (opt.design_only) {
       if (!opt.quiet)
         print_table1("design figures (construction curves, no mesh):",
@@ -153,7 +197,9 @@ int main(int argc, char** argv) {
     // 4. Build, check and measure the model, then write it all or nothing.
     gisim::core::Progress progress("stomach-geom", kModelPhases, opt.quiet);
     const GmshSession session(opt.quiet ? 0 : 1, opt.threads);
-    const StomachModel model = build_model(session, params, {kind, opt.threads}, progress);
+    const StomachModel model = imported
+                                   ? build_imported_model(session, params, opt.import, {kind, opt.threads}, progress)
+                                   : build_model(session, params, {kind, opt.threads}, progress);
     const OutputOptions outputs{opt.name, opt.surface_format};
     write_model_outputs(session, model, opt.out, outputs, progress);
 
@@ -164,6 +210,17 @@ int main(int argc, char** argv) {
     for (const auto& q : model.quality)
       std::printf(", %s %ld (gamma min %.3f mean %.3f)", q.region.c_str(), q.tets, q.gamma_min, q.gamma_mean);
     std::printf("\n");
+    if (model.imported) {
+      const ImportSummary& im = *model.imported;
+      std::printf(
+          "import: %ld vertices welded, %ld degenerate and %ld duplicate faces removed, %ld components dropped, %ld "
+          "faces flipped, %ld holes filled; ends cut: %zu; remeshed to %ld faces; centerline %.2f cm (leaves its "
+          "bend plane by %.2f mm)\n",
+          im.repair.merged_vertices, im.repair.removed_degenerate_faces, im.repair.removed_duplicate_faces,
+          im.repair.removed_components, im.repair.flipped_faces, im.repair.filled_holes, im.clipped_ends.size(),
+          im.faces, 100 * im.centerline_length, 1e3 * im.bend_plane_offset);
+      print_table1("Table 1 of the imported surface (fitted planes):", model.design);
+    }
     if (model.measured) print_table1("Table 1 measured on the mesh:", model.measurements.table1);
     std::printf("wrote %s/{", opt.out.c_str());
     const std::vector<std::string> names = model_output_names(model, outputs);

@@ -172,13 +172,18 @@ nlohmann::json report_json(const GeometryParams& params, ModelKind kind, const T
   return j;
 }
 
-void write_midplane_csv(const std::string& path, const TetMesh& mesh) {
+void write_midplane_csv(const std::string& path, const TetMesh& mesh, const BendPlane* bend) {
+  const Eigen::Vector3d origin = bend ? bend->origin : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d normal = bend ? bend->normal : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = bend ? bend->along : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d v = bend ? bend->across : Eigen::Vector3d::UnitZ();
   core::write_atomically(path, [&](std::ostream& out) {
     out.precision(9);
-    out << "surface,x0,z0,x1,z1\n";
+    out << (bend ? "surface,u0,v0,u1,v1\n" : "surface,x0,z0,x1,z1\n");
     for (const auto& surface : mesh.surface_names)
-      for (const auto& seg : cut_surface(mesh, surface, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY()))
-        out << surface << "," << seg[0].x() << "," << seg[0].z() << "," << seg[1].x() << "," << seg[1].z() << "\n";
+      for (const auto& seg : cut_surface(mesh, surface, origin, normal))
+        out << surface << "," << (seg[0] - origin).dot(u) << "," << (seg[0] - origin).dot(v) << ","
+            << (seg[1] - origin).dot(u) << "," << (seg[1] - origin).dot(v) << "\n";
   });
 }
 

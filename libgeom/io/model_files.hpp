@@ -34,8 +34,10 @@ Table1Figures paper_table1();
 
 /// The mesh's named surfaces cut by the symmetry plane y = 0, as CSV rows
 /// "surface,x0,z0,x1,z1" [m]: a section view that gnuplot (pipelines/geom.mk) draws without
-/// ParaView. Written atomically (core::write_atomically).
-void write_midplane_csv(const std::string& path, const TetMesh& mesh);
+/// ParaView. With `bend` (a model without a symmetry plane, e.g. imported), cut by that plane
+/// instead, rows "surface,u0,v0,u1,v1" in its (along, across) axes from its origin [m].
+/// Written atomically (core::write_atomically).
+void write_midplane_csv(const std::string& path, const TetMesh& mesh, const BendPlane* bend = nullptr);
 
 /// Writes `j` (pretty-printed) to `path` atomically (core::write_atomically).
 void write_json_file(const std::string& path, const nlohmann::json& j);

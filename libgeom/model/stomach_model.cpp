@@ -59,12 +59,41 @@ StomachModel build_model(const GmshSession&, const GeometryParams& params, const
   model.measured = kind == ModelKind::stomach;
   if (model.measured) model.measurements = measure_stomach_mesh(mesh, layout, params.esophagus.junction_angle, 3, 10);
   model.quality = mesh_quality(mesh);
+  model.planes = make_planes_file(layout, params, kind);
   progress.end();
   return model;
 }
 
 namespace {
 std::string surface_extension(const std::string& format) { return format == "stl-ascii" ? "stl" : format; }
+
+nlohmann::json import_json(const ImportSummary& s) {
+  const SurfaceRepairLog& r = s.repair;
+  return {{"cavity_surface", s.source},
+          {"scale_to_metres", s.scale},
+          {"repair",
+           {{"input_vertices", r.input_vertices},
+            {"input_faces", r.input_faces},
+            {"merged_vertices", r.merged_vertices},
+            {"removed_degenerate_faces", r.removed_degenerate_faces},
+            {"removed_duplicate_faces", r.removed_duplicate_faces},
+            {"removed_components", r.removed_components},
+            {"flipped_faces", r.flipped_faces},
+            {"filled_holes", r.filled_holes},
+            {"filled_hole_faces", r.filled_hole_faces},
+            {"open_ends", r.ends}}},
+          {"clipped_ends", s.clipped_ends},
+          {"remeshed_vertices", s.vertices},
+          {"remeshed_faces", s.faces},
+          {"centerline_length_m", s.centerline_length},
+          {"max_plane_centroid_offset_m", s.max_centroid_offset},
+          {"centerline_bend_plane_offset_m", s.bend_plane_offset},
+          {"definitions",
+           "planes at the parametric model's arc-length fractions of the imported centerline, semi-axes of the "
+           "ellipse with each section's area and second moments; curvatures: the two sides of the cavity cut by "
+           "the centerline's bend plane from plane 1 to the pylorus plane, the longer being the greater; wall: "
+           "the cavity offset by the CM and LM thicknesses"}};
+}
 }  // namespace
 
 std::vector<std::string> model_output_names(const StomachModel& model, const OutputOptions& options) {
@@ -104,16 +133,23 @@ void write_model_outputs(const GmshSession&, const StomachModel& model, const st
     write_surface(staging.path(name + "_" + n + "." + ext), s, options.surface_format);
   }
   next("planes.json");
-  write_planes_file(staging.path("planes.json"), make_planes_file(model.layout, model.params, model.kind));
+  write_planes_file(staging.path("planes.json"), model.planes);
   next(name + "_midplane.csv");
-  write_midplane_csv(staging.path(name + "_midplane.csv"), mesh);
+  if (model.imported) {
+    const BendPlane bend = centerline_bend_plane(model.planes.centerline);
+    write_midplane_csv(staging.path(name + "_midplane.csv"), mesh, &bend);
+  } else {
+    write_midplane_csv(staging.path(name + "_midplane.csv"), mesh);
+  }
 
   progress.begin("report");
   auto timings = progress.timings();
   timings.emplace_back("total", progress.elapsed());
-  write_json_file(staging.path("report.json"),
-                  report_json(model.params, model.kind, model.design, model.measured ? &model.measurements : nullptr,
-                              model.cad, mesh, model.quality, model.checks, timings));
+  nlohmann::json report =
+      report_json(model.params, model.kind, model.design, model.measured ? &model.measurements : nullptr, model.cad,
+                  mesh, model.quality, model.checks, timings);
+  if (model.imported) report["import"] = import_json(*model.imported);
+  write_json_file(staging.path("report.json"), report);
   staging.commit();
   progress.end();
 }

@@ -1,5 +1,6 @@
 #include "libgeom/stomach/measure_mesh.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -168,41 +169,20 @@ TriSurface region_boundary(const TetMesh& mesh, int region) {
   return boundary_surface(mesh.nodes, mesh.tets, ids);
 }
 
-MeshMeasurements measure_stomach_mesh(const TetMesh& mesh, const StomachLayout& layout, double junction_angle,
-                                      int first_thickness_plane, int last_thickness_plane) {
+MeshMeasurements measure_sections(const TetMesh& mesh, const std::vector<SectionPlane>& planes, int pylorus_plane,
+                                  const std::vector<CapPlane>& cap_planes, int first_thickness_plane,
+                                  int last_thickness_plane) {
   MeshMeasurements out;
   Table1Figures& t = out.table1;
   const auto cavity = triangles_of(mesh, {"cavity"});
   const auto interface = triangles_of(mesh, {"CM_LM_interface"});
   const auto outer = triangles_of(mesh, {"outer"});
-  const SectionPlane& p1 = layout.plane(1);
-  const double s_pylorus = layout.plane(layout.pylorus_plane()).arc_length;
-
-  // Curvatures: the cavity wall cut by the symmetry plane, each piece assigned to the lesser or
-  // greater side by where it lies (dome angle above plane 1, section side below it).
-  for (const auto& seg : cut(mesh, cavity, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY())) {
-    const Eigen::Vector3d mid = 0.5 * (seg[0] + seg[1]);
-    const double length = (seg[1] - seg[0]).norm();
-    if ((mid - p1.origin).dot(p1.normal) < 0) {
-      double psi = layout.dome_angle(mid);
-      if (psi < -kPi / 2) psi += 2 * kPi;
-      (psi < junction_angle ? t.lesser_curvature : t.greater_curvature) += length;
-    } else {
-      const double s = layout.cap_depth() + layout.centerline().closest_arc_length(mid);
-      if (s > s_pylorus) continue;
-      const bool greater = (mid - layout.center(s)).dot(layout.major_axis(s)) > 0;
-      (greater ? t.greater_curvature : t.lesser_curvature) += length;
-    }
-  }
-  t.centerline = s_pylorus;
-
-  const TriSurface fluid = fluid_boundary(mesh, {"cavity"}, {"cavity_end"},
-                                          {{layout.planes().back().origin, layout.planes().back().normal}});
+  const TriSurface fluid = fluid_boundary(mesh, {"cavity"}, {"cavity_end"}, cap_planes);
   t.cavity_volume = check_surface(fluid).enclosed_volume;
 
   double thickness_cm = 0, thickness_lm = 0;
   long thickness_samples = 0;
-  for (const auto& plane : layout.planes()) {
+  for (const auto& plane : planes) {
     PlaneMeasure pm;
     pm.index = plane.index;
     const double radius = 1.6 * plane.semi_major + 0.02;
@@ -243,12 +223,90 @@ MeshMeasurements measure_stomach_mesh(const TetMesh& mesh, const StomachLayout& 
       thickness_lm += pm.lm_mean;
       ++thickness_samples;
     }
-    if (plane.index <= layout.pylorus_plane()) t.widest_diameter = std::max(t.widest_diameter, pm.major_diameter);
-    if (plane.index == layout.pylorus_plane()) t.pyloric_diameter = 0.5 * (pm.major_diameter + pm.minor_diameter);
+    if (plane.index <= pylorus_plane) t.widest_diameter = std::max(t.widest_diameter, pm.major_diameter);
+    if (plane.index == pylorus_plane) t.pyloric_diameter = 0.5 * (pm.major_diameter + pm.minor_diameter);
     out.planes.push_back(pm);
   }
   t.cm_thickness = thickness_cm / std::max<long>(thickness_samples, 1);
   t.lm_thickness = thickness_lm / std::max<long>(thickness_samples, 1);
+  return out;
+}
+
+MeshMeasurements measure_stomach_mesh(const TetMesh& mesh, const StomachLayout& layout, double junction_angle,
+                                      int first_thickness_plane, int last_thickness_plane) {
+  MeshMeasurements out = measure_sections(mesh, layout.planes(), layout.pylorus_plane(),
+                                          {{layout.planes().back().origin, layout.planes().back().normal}},
+                                          first_thickness_plane, last_thickness_plane);
+  Table1Figures& t = out.table1;
+  const SectionPlane& p1 = layout.plane(1);
+  const double s_pylorus = layout.plane(layout.pylorus_plane()).arc_length;
+
+  // Curvatures: the cavity wall cut by the symmetry plane, each piece assigned to the lesser or
+  // greater side by where it lies (dome angle above plane 1, section side below it).
+  for (const auto& seg : cut(mesh, triangles_of(mesh, {"cavity"}), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY())) {
+    const Eigen::Vector3d mid = 0.5 * (seg[0] + seg[1]);
+    const double length = (seg[1] - seg[0]).norm();
+    if ((mid - p1.origin).dot(p1.normal) < 0) {
+      double psi = layout.dome_angle(mid);
+      if (psi < -kPi / 2) psi += 2 * kPi;
+      (psi < junction_angle ? t.lesser_curvature : t.greater_curvature) += length;
+    } else {
+      const double s = layout.cap_depth() + layout.centerline().closest_arc_length(mid);
+      if (s > s_pylorus) continue;
+      const bool greater = (mid - layout.center(s)).dot(layout.major_axis(s)) > 0;
+      (greater ? t.greater_curvature : t.lesser_curvature) += length;
+    }
+  }
+  t.centerline = s_pylorus;
+  return out;
+}
+
+BendPlane centerline_bend_plane(const Centerline& centerline) {
+  BendPlane b;
+  const long n = centerline.points.rows();
+  b.origin = centerline.points.colwise().mean().transpose();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (long i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = centerline.points.row(i).transpose() - b.origin;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  b.normal = eig.eigenvectors().col(0);
+  b.along = eig.eigenvectors().col(2);
+  // Fundus to pylorus along `along`, and `across` completing a right-handed (along, across, normal).
+  if ((centerline.points.row(n - 1) - centerline.points.row(0)).dot(b.along.transpose()) < 0) b.along = -b.along;
+  b.across = b.normal.cross(b.along);
+  for (long i = 0; i < n; ++i)
+    b.max_offset = std::max(b.max_offset, std::abs((centerline.points.row(i).transpose() - b.origin).dot(b.normal)));
+  return b;
+}
+
+void measure_bend_curvatures(const TetMesh& mesh, const PlanesFile& planes, int pylorus_plane, Table1Figures& t) {
+  const Centerline& c = planes.centerline;
+  const double s1 = planes.planes.front().arc_length, s_pylorus = planes.planes.at(pylorus_plane - 1).arc_length;
+  const BendPlane bend = centerline_bend_plane(c);
+  // Each piece of the cavity's cut by the bend plane lies on one side of the centerline; the
+  // greater curvature is, by its name, the longer side.
+  double left = 0, right = 0;
+  for (const auto& seg : cut(mesh, triangles_of(mesh, {"cavity"}), bend.origin, bend.normal)) {
+    const Eigen::Vector3d mid = 0.5 * (seg[0] + seg[1]);
+    Eigen::Index nearest = 0;
+    (c.points.rowwise() - mid.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+    if (c.s(nearest) < s1 || c.s(nearest) > s_pylorus) continue;
+    const Eigen::Vector3d r = mid - c.points.row(nearest).transpose(), tangent = c.tangents.row(nearest).transpose();
+    (tangent.cross(r).dot(bend.normal) > 0 ? left : right) += (seg[1] - seg[0]).norm();
+  }
+  t.lesser_curvature = std::min(left, right);
+  t.greater_curvature = std::max(left, right);
+  t.centerline = s_pylorus;
+}
+
+MeshMeasurements measure_imported_mesh(const TetMesh& mesh, const PlanesFile& planes, int pylorus_plane,
+                                       const std::vector<CapPlane>& cap_planes, int first_thickness_plane,
+                                       int last_thickness_plane) {
+  MeshMeasurements out =
+      measure_sections(mesh, planes.planes, pylorus_plane, cap_planes, first_thickness_plane, last_thickness_plane);
+  measure_bend_curvatures(mesh, planes, pylorus_plane, out.table1);
   return out;
 }
 
