@@ -15,7 +15,12 @@ add_test(NAME geom_cli_outputs
   COMMAND sh -c "rm -rf '${GEOM_CLI_OUTPUT}' && \
     '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/stomach' --mesh-size 0.004 && \
     '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/combined' --model combined --mesh-size 0.005 --set mesh.esophagus_size=0.0015 && \
-    '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/esophagus' --model esophagus --set mesh.esophagus_size=0.0015")
+    '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/esophagus' --model esophagus --set mesh.esophagus_size=0.0015 && \
+    '${GISIM_TOOLS_DIR}/stomach-geom' --quiet --out '${GEOM_CLI_OUTPUT}/imported' --mesh-size 0.006 \
+      --cavity-surface '${GISIM_DATA_DIR}/geometries/patient_like_cavity.ply' && \
+    '${GISIM_TOOLS_DIR}/fiber-assign' --quiet --mesh '${GEOM_CLI_OUTPUT}/imported/stomach.msh' \
+      --planes '${GEOM_CLI_OUTPUT}/imported/planes.json' --params '${GISIM_DATA_DIR}/fibers.json' \
+      --guide-curves '${GISIM_DATA_DIR}/lm_guide_curves.json' --out '${GEOM_CLI_OUTPUT}/imported_fibers'")
 set_tests_properties(geom_cli_outputs PROPERTIES FIXTURES_SETUP geom_cli_outputs TIMEOUT 300)
 
 add_executable(test_geom_cli cli_stomach_geom.cpp)

@@ -17,6 +17,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "tube_shapes.hpp"
 #include "libgeom/cad/gmsh_session.hpp"
 #include "libgeom/checks/surface_checks.hpp"
 #include "libgeom/io/staging_dir.hpp"
@@ -370,4 +371,108 @@ TEST_F(StomachGeomTool, WallLayersNeverPinchToZeroThickness) {
   long shared = 0;
   for (int n : interface) shared += cavity.count(n) + outer.count(n);
   EXPECT_EQ(shared, 0);
+}
+
+namespace {
+
+/// A bent ellipsoid tube (tube_shapes.hpp) with its ends open, written as an STL in `dir`, after
+/// `edit` changes its vertices or faces.
+template <class Edit>
+fs::path write_tube(const fs::path& dir, const std::string& name, Edit edit) {
+  gisim::geom::testing::BentEllipsoidTube t;
+  t.rings = 60, t.segments = 48;
+  gisim::geom::TriSurface s = gisim::geom::testing::bent_ellipsoid_surface(t);
+  edit(t, s);
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  gisim::geom::write_surface(path.string(), s, "stl");
+  return path;
+}
+
+}  // namespace
+
+TEST_F(StomachGeomTool, ImportedSurfaceIsMeasuredLikeTheParametricModelAndFibersFollowIt) {
+  const auto report = load(root() / "imported" / "report.json");
+  const auto& t1 = report.at("table1");
+  const auto &design = t1.at("design"), &measured = t1.at("measured_on_mesh");
+  // The mesh's cavity is the surface remeshed to 6 mm: its volume within 1% of the surface as
+  // given, its curvatures within 2% (measured 0.898 L, 20.3 and 28.3 cm at 4 mm).
+  EXPECT_NEAR(measured.at("cavity_volume_m3").get<double>() / design.at("cavity_volume_m3").get<double>(), 1.0, 0.01);
+  for (const char* key : {"lesser_curvature_m", "greater_curvature_m"})
+    EXPECT_NEAR(measured.at(key).get<double>() / design.at(key).get<double>(), 1.0, 0.02) << key;
+  // The offsets' normal thickness, measured on planes 3-10.
+  for (const char* key : {"cm_thickness_m", "lm_thickness_m"})
+    EXPECT_NEAR(measured.at(key).get<double>() / 0.00275, 1.0, 0.03) << key;
+  const auto& import = report.at("import");
+  EXPECT_EQ(import.at("clipped_ends"), nlohmann::json::array({"duodenal_end"}));
+  EXPECT_EQ(import.at("repair").at("open_ends").get<int>(), 1);
+  // The planes' first axis points toward the greater curvature on every plane: consecutive
+  // axes never flip (a fitted ellipse's own axes do where a section is nearly round).
+  const auto planes = load(root() / "imported" / "planes.json").at("planes");
+  ASSERT_EQ(planes.size(), 14u);
+  for (std::size_t k = 1; k < planes.size(); ++k) {
+    Eigen::Vector3d a, b;
+    for (int c = 0; c < 3; ++c)
+      a(c) = planes[k - 1].at("major_axis")[c].get<double>(), b(c) = planes[k].at("major_axis")[c].get<double>();
+    EXPECT_GT(a.dot(b), 0.5) << k;
+  }
+  // fiber-assign runs on it unchanged; the LM fibers follow the wall as smoothly as on the
+  // default stomach (neighbour angle P95 4.9 deg there, 3.1 here at 4 mm) and within 15 degrees of
+  // the centerline's direction in the wall's plane (4.6 default; 11 here, the broad fundus).
+  const auto fibers = load(root() / "imported_fibers" / "stomach_fibers_report.json");
+  for (const auto& layer : fibers.at("layers"))
+    if (layer.at("name") == "LM") {
+      EXPECT_LT(layer.at("neighbour_angle").at("p95_deg").get<double>(), 8.0);
+      EXPECT_LT(layer.at("angle_to_axis_in_wall_plane").at("p95_deg").get<double>(), 15.0);
+    }
+}
+
+TEST(StomachGeomToolImport, RepairsAHoleAndAFlippedPatchAndSaysSo) {
+  const fs::path dir = fs::temp_directory_path() / "gisim_stomach_geom_import_repair";
+  fs::remove_all(dir);
+  // Faces 600-647 (one ring) reversed; faces 1500-1503 (a 4 mm gap mid-tube) removed.
+  const fs::path path = write_tube(dir, "tube.stl", [](const auto&, gisim::geom::TriSurface& s) {
+    for (long f = 600; f < 648; ++f) std::swap(s.faces(f, 1), s.faces(f, 2));
+    gisim::geom::Triangles kept(s.faces.rows() - 4, 3);
+    for (long f = 0, k = 0; f < s.faces.rows(); ++f)
+      if (f < 1500 || f > 1503) kept.row(k++) = s.faces.row(f);
+    s.faces = kept;
+  });
+  const ToolRun r =
+      run_tool("--quiet --mesh-size 0.006 --out " + (dir / "out").string() + " --cavity-surface " + path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto repair = load(dir / "out" / "report.json").at("import").at("repair");
+  EXPECT_EQ(repair.at("flipped_faces").get<int>(), 48);
+  EXPECT_EQ(repair.at("filled_holes").get<int>(), 1);
+  EXPECT_EQ(repair.at("open_ends").get<int>(), 2);
+  fs::remove_all(dir);
+}
+
+TEST(StomachGeomToolImport, RefusesWhatCannotBeRepairedInOneLineWithNoOutput) {
+  const fs::path dir = fs::temp_directory_path() / "gisim_stomach_geom_import_bad";
+  fs::remove_all(dir);
+  const fs::path through = write_tube(dir, "through.stl", [](const auto& t, gisim::geom::TriSurface& s) {
+    // One ring's half pushed through the opposite wall.
+    for (int j = 0; j < t.segments / 2; ++j) {
+      const int v = gisim::geom::testing::bent_ellipsoid_vertex(t, 30, j);
+      s.vertices.row(v) -= 2.2 * (s.vertices.row(v) - t.center(0.5 * t.length()).transpose());
+    }
+  });
+  const fs::path millimetres =
+      write_tube(dir, "millimetres.stl", [](const auto&, gisim::geom::TriSurface& s) { s.vertices *= 1000.0; });
+  const fs::path out = dir / "out";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--cavity-surface " + through.string(), through.string() + ": self-intersects"},
+      {"--cavity-surface " + millimetres.string(), "needs --surface-scale 0.001"},
+      {"--cavity-surface " + millimetres.string() + " --model combined", "--model must be stomach"},
+      {"--cavity-surface " + millimetres.string() + " --fill 0.001", "a --cavity-surface is taken as segmented"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ToolRun r = run_tool("--quiet --out " + out.string() + " " + args);
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << " -> " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_TRUE(empty_or_absent(out)) << args;
+  }
+  fs::remove_all(dir);
 }
