@@ -1,12 +1,15 @@
-# Section view of a stomach-geom mesh in its symmetry plane y = 0, drawn from <name>_midplane.csv.
+# Section view of a stomach-geom mesh in its symmetry plane y = 0 (or its bend plane), drawn from <name>_midplane.csv.
 # Usage: gnuplot -e "csv='results/geometry/stomach_midplane.csv'; png='out.png'; title='...'" pipelines/midplane.gp
 set terminal pngcairo size 900,1000 font ",11"
 set output png
 set datafile separator ","
 set size ratio -1
-set title title
-set xlabel "x [m]"
-set ylabel "z [m]"
+set title title noenhanced
+# An imported stomach has no symmetry plane: its CSV is cut by the centerline's bend plane, in
+# that plane's (along, across) axes (header u0,v0,...).
+bend = system(sprintf("head -1 %s | grep -c u0", csv)) + 0
+set xlabel (bend ? "u, along the bend plane [m]" : "x [m]")
+set ylabel (bend ? "v, across it [m]" : "z [m]")
 set key outside right top
 set grid
 seg(name) = sprintf("< awk -F, '$1 == \"%s\"' %s", name, csv)

@@ -1,5 +1,6 @@
 # Example 1 of Acharya et al. end to end: gastric peristalsis in the closed stomach.
 #   make -C pipelines peristalsis [PRESET=demo|standard|paper|smoke] [MARGIN_CELLS=N] [READING=literal]
+#                                 [GEOMETRY=default|empty|meal|patient_like]
 # Chain (each a file target on its inputs, so editing one parameter file re-runs only the
 # stages after it):
 #   1. geometry  stomach-geom: the stomach alone (dome closed, open only at the duodenal end
@@ -24,6 +25,9 @@
 #   MARGIN_CELLS=N   the fluid box's margin around the stomach, N cells (the presets use 3 or 4)
 #   READING=literal  the paper's activation formula as printed (sigma = 1 at all times) instead
 #                    of the window reading its prose describes (data/activation_table2*.json)
+# Another stomach of the geometry library (pipelines/geometries.mk) runs in
+# results/peristalsis/<preset>_<geometry>[...] with its own geometry and fibers:
+#   GEOMETRY=empty|meal|patient_like   a 0.25 L or 1.5 L fill state, or the imported surface
 PRESET ?= demo
 PERISTALSIS_PRESETS := demo standard paper smoke
 ifeq ($(filter $(PRESET),$(PERISTALSIS_PRESETS)),)
@@ -39,8 +43,13 @@ ifeq ($(shell echo '$(MARGIN_CELLS)' | grep -Ex '[1-9][0-9]?'),)
 $(error MARGIN_CELLS=$(MARGIN_CELLS): allowed is a whole number of cells from 1 to 99)
 endif
 endif
-PERI_VARIANT  := $(PRESET)$(if $(MARGIN_CELLS),_margin$(MARGIN_CELLS))$(if $(filter literal,$(READING)),_literal)
-PERI_GEOM     := $(RESULTS)/peristalsis/$(PRESET)
+GEOMETRY ?= default
+ifeq ($(filter $(GEOMETRY),$(GEOMETRY_NAMES)),)
+$(error GEOMETRY=$(GEOMETRY): allowed geometries are $(GEOMETRY_NAMES))
+endif
+PERI_STOMACH  := $(PRESET)$(if $(filter-out default,$(GEOMETRY)),_$(GEOMETRY))
+PERI_VARIANT  := $(PERI_STOMACH)$(if $(MARGIN_CELLS),_margin$(MARGIN_CELLS))$(if $(filter literal,$(READING)),_literal)
+PERI_GEOM     := $(RESULTS)/peristalsis/$(PERI_STOMACH)
 PERI_DIR      := $(RESULTS)/peristalsis/$(PERI_VARIANT)
 PERI_PRESET   := $(DATA)/peristalsis/$(PRESET)
 PERI_SIM      := $(PERI_DIR)/run
@@ -55,9 +64,10 @@ PERI_SPACING := $(shell sed -nE 's/.*"spacing": *([0-9.eE+-]+).*/\1/p' $(PERI_PR
 PERI_CASE_EDITS += -e 's|"margin": *[0-9.eE+-]*|"margin": $(shell awk 'BEGIN { printf "%.6g", $(MARGIN_CELLS) * $(PERI_SPACING) }')|'
 endif
 
-$(PERI_GEOM)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(BIN)/stomach-geom
-	$(BIN)/stomach-geom --params $(DATA)/stomach.json --set-file $(PERI_PRESET).geometry.json --model stomach \
-	  --out $(PERI_GEOM)/geometry --quiet
+$(PERI_GEOM)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(GEOMETRY_INPUTS_$(GEOMETRY)) \
+                                   $(BIN)/stomach-geom
+	$(BIN)/stomach-geom --params $(DATA)/stomach.json $(GEOMETRY_ARGS_$(GEOMETRY)) --set-file $(PERI_PRESET).geometry.json \
+	  --model stomach --out $(PERI_GEOM)/geometry --quiet
 
 $(PERI_GEOM)/fibers/stomach_fibers.vtu: $(PERI_GEOM)/geometry/stomach.msh $(BIN)/fiber-assign $(DATA)/fibers.json $(DATA)/lm_guide_curves.json
 	$(BIN)/fiber-assign --mesh $< --planes $(PERI_GEOM)/geometry/planes.json --params $(DATA)/fibers.json \
