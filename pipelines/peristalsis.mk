@@ -64,10 +64,12 @@ PERI_SPACING := $(shell sed -nE 's/.*"spacing": *([0-9.eE+-]+).*/\1/p' $(PERI_PR
 PERI_CASE_EDITS += -e 's|"margin": *[0-9.eE+-]*|"margin": $(shell awk 'BEGIN { printf "%.6g", $(MARGIN_CELLS) * $(PERI_SPACING) }')|'
 endif
 
+# One meshing thread: Gmsh's parallel surface meshing gives a slightly different mesh on every
+# run (17.76 k to 17.80 k tets at the smoke preset), one thread the same mesh, so a run repeats.
 $(PERI_GEOM)/geometry/stomach.msh: $(DATA)/stomach.json $(PERI_PRESET).geometry.json $(GEOMETRY_INPUTS_$(GEOMETRY)) \
                                    $(BIN)/stomach-geom
 	$(BIN)/stomach-geom --params $(DATA)/stomach.json $(GEOMETRY_ARGS_$(GEOMETRY)) --set-file $(PERI_PRESET).geometry.json \
-	  --model stomach --out $(PERI_GEOM)/geometry --quiet
+	  --model stomach --threads 1 --out $(PERI_GEOM)/geometry --quiet
 
 $(PERI_GEOM)/fibers/stomach_fibers.vtu: $(PERI_GEOM)/geometry/stomach.msh $(BIN)/fiber-assign $(DATA)/fibers.json $(DATA)/lm_guide_curves.json
 	$(BIN)/fiber-assign --mesh $< --planes $(PERI_GEOM)/geometry/planes.json --params $(DATA)/fibers.json \

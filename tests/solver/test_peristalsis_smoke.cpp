@@ -323,10 +323,13 @@ TEST(PeristalsisSmoke, WallPicturesShowTheRingWhenTheFrameHasOne) {
       for (int col = 0; col < dims[0]; ++col) {
         const vtkIdType p = (vtkIdType(row) * dims[0] + col) * c;
         const int r_ = rgb->GetValue(p), g = rgb->GetValue(p + 1), b = rgb->GetValue(p + 2);
-        red += r_ > 60 && r_ > 3 * g && r_ > 2 * b;
+        // Coloured by the ring's part of the map (red leading green and blue by 60 levels: lambda
+        // below about 0.85), not only its deepest red, whose few faces on the coarse smoke mesh
+        // vary from one mesh to the next (150 to 354 pixels); the rest of the wall is grey-blue.
+        red += r_ > g + 60 && r_ > b + 60;
       }
     if (min_lambda < 0.7) {
-      EXPECT_GT(red, 300) << png << ": min lambda " << min_lambda;
+      EXPECT_GT(red, 600) << png << ": min lambda " << min_lambda;  // 1334 to 2920 measured
       ++with_ring;
     } else if (min_lambda > 0.8) {
       EXPECT_LT(red, 50) << png << ": min lambda " << min_lambda;
