@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "libgeom/cad/gmsh_session.hpp"
+#include "libgeom/mesh/mesher.hpp"
 #include "libgeom/mesh/msh_io.hpp"
 
 namespace gisim::geom {
@@ -135,14 +136,16 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
       return xyz;
     };
     std::size_t next_element = 1;
-    auto add_triangles = [&](int surface, const Triangles& t) {
+    // Rows of 0-based node indices as Gmsh elements of `type` (2: triangle, 4: tet) in `entity`.
+    auto add_elements = [&](int entity, int type, const auto& rows) {
       std::vector<std::size_t> element_tags, node_tags;
-      for (long f = 0; f < t.rows(); ++f) {
+      for (long e = 0; e < rows.rows(); ++e) {
         element_tags.push_back(next_element++);
-        for (int k = 0; k < 3; ++k) node_tags.push_back(static_cast<std::size_t>(t(f, k)) + 1);
+        for (long k = 0; k < rows.cols(); ++k) node_tags.push_back(static_cast<std::size_t>(rows(e, k)) + 1);
       }
-      gmsh::model::mesh::addElementsByType(surface, 2, element_tags, node_tags);
+      gmsh::model::mesh::addElementsByType(entity, type, element_tags, node_tags);
     };
+    auto add_triangles = [&](int surface, const Triangles& t) { add_elements(surface, 2, t); };
     // The loops: each shell's end loop is a closed discrete curve shared by the shell and the rings.
     std::vector<std::array<int, 3>> loop_curves;  // per end: cavity, interface, outer
     std::vector<char> on_curve(static_cast<std::size_t>(3 * n), 0);
@@ -193,14 +196,7 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
       caps.push_back(cap);
       cad.surfaces.push_back({end_names[e], {cm_ring, lm_ring}});
     }
-    auto add_tets = [&](int volume, const Tets& t) {
-      std::vector<std::size_t> element_tags, node_tags;
-      for (long e = 0; e < t.rows(); ++e) {
-        element_tags.push_back(next_element++);
-        for (int k = 0; k < 4; ++k) node_tags.push_back(static_cast<std::size_t>(t(e, k)) + 1);
-      }
-      gmsh::model::mesh::addElementsByType(volume, 4, element_tags, node_tags);
-    };
+    auto add_tets = [&](int volume, const Tets& t) { add_elements(volume, 4, t); };
     const int cm = gmsh::model::addDiscreteEntity(3, -1, cm_boundary);
     add_tets(cm, prism_tets(shells.cavity.faces, 0, ni));
     const int lm = gmsh::model::addDiscreteEntity(3, -1, lm_boundary);
@@ -225,17 +221,7 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
 }
 
 TetMesh mesh_discrete_wall(const CadModel& cad) {
-  gmsh_call("naming the discrete wall's groups", [&] {
-    int group = 1;
-    for (const auto& r : cad.regions) {
-      gmsh::model::addPhysicalGroup(3, r.tags, group);
-      gmsh::model::setPhysicalName(3, group++, r.name);
-    }
-    for (const auto& s : cad.surfaces) {
-      gmsh::model::addPhysicalGroup(2, s.tags, group);
-      gmsh::model::setPhysicalName(2, group++, s.name);
-    }
-  });
+  gmsh_call("naming the discrete wall's groups", [&] { add_physical_groups(cad); });
   return tet_mesh_of_current_model("gisim imported stomach wall");
 }
 

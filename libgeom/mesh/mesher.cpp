@@ -12,18 +12,22 @@
 
 namespace gisim::geom {
 
+void add_physical_groups(const CadModel& cad) {
+  int group = 1;
+  for (const auto& r : cad.regions) {
+    gmsh::model::addPhysicalGroup(3, r.tags, group);
+    gmsh::model::setPhysicalName(3, group++, r.name);
+  }
+  for (const auto& s : cad.surfaces) {
+    gmsh::model::addPhysicalGroup(2, s.tags, group);
+    gmsh::model::setPhysicalName(2, group++, s.name);
+  }
+}
+
 TetMesh generate_mesh(const CadModel& cad, const GeometryParams& params, const StomachLayout& layout, ModelKind kind,
                       int threads) {
   gmsh_call("meshing", [&] {
-    int group = 1;
-    for (const auto& r : cad.regions) {
-      gmsh::model::addPhysicalGroup(3, r.tags, group);
-      gmsh::model::setPhysicalName(3, group++, r.name);
-    }
-    for (const auto& s : cad.surfaces) {
-      gmsh::model::addPhysicalGroup(2, s.tags, group);
-      gmsh::model::setPhysicalName(2, group++, s.name);
-    }
+    add_physical_groups(cad);
 
     const auto& m = params.mesh;
     // Size from one background field: the target size, the fine size inside a ball at the

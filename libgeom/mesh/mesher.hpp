@@ -9,6 +9,10 @@
 
 namespace gisim::geom {
 
+/// Adds one physical volume group per region and one physical surface group per named surface of
+/// `cad` to the current Gmsh model, numbered from 1 in that order: what the .msh calls them.
+void add_physical_groups(const CadModel& cad);
+
 /// Meshes the current Gmsh model built by build_cad: one physical volume group per region and
 /// one physical surface group per named surface, linear tetrahedra of edge length about
 /// params.mesh.size, refined to pylorus_size_factor * size within pylorus_refinement_radius of
