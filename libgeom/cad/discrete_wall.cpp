@@ -100,8 +100,11 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
   }
   // A prism whose tets disagree in orientation is twisted: the offset there moved one corner
   // past another, which no split mends.
-  for (const auto& [bottom, top] : {std::pair{0, ni}, std::pair{ni, 2 * ni}}) {
-    const Tets tets = prism_tets(shells.cavity.faces, bottom, top);
+  const std::array<Tets, 2> layer_tets{prism_tets(shells.cavity.faces, 0, ni),
+                                       prism_tets(shells.cavity.faces, ni, 2 * ni)};
+  for (int layer = 0; layer < 2; ++layer) {
+    const Tets& tets = layer_tets[layer];
+    const int bottom = layer * ni;
     for (long f = 0; f < shells.cavity.faces.rows(); ++f) {
       int positive = 0;
       for (int k = 0; k < 3; ++k) {
@@ -198,9 +201,9 @@ CadModel build_discrete_wall(const WallShells& shells, const std::vector<std::st
     }
     auto add_tets = [&](int volume, const Tets& t) { add_elements(volume, 4, t); };
     const int cm = gmsh::model::addDiscreteEntity(3, -1, cm_boundary);
-    add_tets(cm, prism_tets(shells.cavity.faces, 0, ni));
+    add_tets(cm, layer_tets[0]);
     const int lm = gmsh::model::addDiscreteEntity(3, -1, lm_boundary);
-    add_tets(lm, prism_tets(shells.cavity.faces, ni, 2 * ni));
+    add_tets(lm, layer_tets[1]);
     cad.regions = {{"CM", {cm}}, {"LM", {lm}}};
     cad.surfaces.insert(cad.surfaces.begin(),
                         {{"cavity", {s_cavity}}, {"CM_LM_interface", {s_interface}}, {"outer", {s_outer}}});

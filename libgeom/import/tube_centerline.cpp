@@ -350,14 +350,6 @@ Centerline fit_centerline(const std::vector<Eigen::Vector3d>& points, const std:
 }
 
 // Point and unit tangent of a sampled centerline at arc length s, linear between samples.
-void centerline_at(const Centerline& c, double s, Eigen::Vector3d& point, Eigen::Vector3d& tangent) {
-  const auto it = std::upper_bound(c.s.data(), c.s.data() + c.s.size(), s);
-  const auto i = std::clamp<Eigen::Index>(it - c.s.data() - 1, 0, c.s.size() - 2);
-  const double w = std::clamp((s - c.s(i)) / (c.s(i + 1) - c.s(i)), 0.0, 1.0);
-  point = (1 - w) * c.points.row(i).transpose() + w * c.points.row(i + 1).transpose();
-  tangent = ((1 - w) * c.tangents.row(i) + w * c.tangents.row(i + 1)).transpose().normalized();
-}
-
 // The closed level loops of the field u at values k / (levels + 1), k = 1..levels, from 0 toward
 // 1; refuses naming `source` when one is not a single closed loop.
 std::vector<LoopRegion> level_loops(const TriSurface& s, const Topology& t, const Eigen::VectorXd& u, int levels,
@@ -442,6 +434,14 @@ int apex_step(const TriSurface& s, const Topology& t, int apex, const std::vecto
 }
 
 }  // namespace
+
+void centerline_at(const Centerline& c, double s, Eigen::Vector3d& point, Eigen::Vector3d& tangent) {
+  const auto it = std::upper_bound(c.s.data(), c.s.data() + c.s.size(), s);
+  const auto i = std::clamp<Eigen::Index>(it - c.s.data() - 1, 0, c.s.size() - 2);
+  const double w = std::clamp((s - c.s(i)) / (c.s(i + 1) - c.s(i)), 0.0, 1.0);
+  point = (1 - w) * c.points.row(i).transpose() + w * c.points.row(i + 1).transpose();
+  tangent = ((1 - w) * c.tangents.row(i) + w * c.tangents.row(i + 1)).transpose().normalized();
+}
 
 Centerline tube_centerline(const TriSurface& surface, const TubeEnds& ends, const std::string& source, int levels) {
   validate_surface(surface, source);

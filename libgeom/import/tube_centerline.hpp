@@ -66,6 +66,10 @@ struct FittedSection {
 FittedSection fit_section(const TriSurface& surface, const Centerline& centerline, double s, const std::string& source,
                           const Eigen::Vector3d* previous_major = nullptr);
 
+/// The point and unit tangent of a sampled centerline at arc length s [m], linear between its
+/// samples (s clamped to [0, length]).
+void centerline_at(const Centerline& c, double s, Eigen::Vector3d& point, Eigen::Vector3d& tangent);
+
 /// The arc-length fractions s_k / L of the parametric model's planes (from the apex, L to the
 /// last plane), which an imported surface's planes reuse.
 std::vector<double> plane_fractions(const StomachLayout& layout);

@@ -19,20 +19,14 @@ namespace gisim::geom {
 
 namespace {
 
-Eigen::Vector3d point_at(const Centerline& c, double s) {
-  const Eigen::Index n = c.s.size();
-  const Eigen::Index i = std::clamp<Eigen::Index>(
-      static_cast<Eigen::Index>(std::upper_bound(c.s.data(), c.s.data() + n, s) - c.s.data()) - 1, 0, n - 2);
-  const double w = std::clamp((s - c.s(i)) / (c.s(i + 1) - c.s(i)), 0.0, 1.0);
-  return ((1 - w) * c.points.row(i) + w * c.points.row(i + 1)).transpose();
-}
-
-Eigen::Vector3d tangent_at(const Centerline& c, double s) {
-  const Eigen::Index n = c.s.size();
-  const Eigen::Index i = std::clamp<Eigen::Index>(
-      static_cast<Eigen::Index>(std::upper_bound(c.s.data(), c.s.data() + n, s) - c.s.data()) - 1, 0, n - 2);
-  const double w = std::clamp((s - c.s(i)) / (c.s(i + 1) - c.s(i)), 0.0, 1.0);
-  return ((1 - w) * c.tangents.row(i) + w * c.tangents.row(i + 1)).transpose().normalized();
+/// The centerline's point and unit tangent at arc length s.
+struct CenterlinePoint {
+  Eigen::Vector3d point, tangent;
+};
+CenterlinePoint centerline_point(const Centerline& c, double s) {
+  CenterlinePoint p;
+  centerline_at(c, s, p.point, p.tangent);
+  return p;
 }
 
 Eigen::Vector3d loop_centroid(const TriSurface& s, const std::vector<int>& loop) {
@@ -115,19 +109,24 @@ StomachModel build_imported_model(const GmshSession&, const GeometryParams& para
   }
   double s_duodenal = 0.97 * length;
   if (duodenal_loop >= 0)
-    s_duodenal = length - rim_depth(cavity.surface, cavity.ends[duodenal_loop], finish, -tangent_at(first, length)) - h;
+    s_duodenal =
+        length -
+        rim_depth(cavity.surface, cavity.ends[duodenal_loop], finish, -centerline_point(first, length).tangent) - h;
   double s_fundus = 0;
-  if (fundus_loop >= 0) s_fundus = rim_depth(cavity.surface, cavity.ends[fundus_loop], start, tangent_at(first, 0)) + h;
+  if (fundus_loop >= 0)
+    s_fundus = rim_depth(cavity.surface, cavity.ends[fundus_loop], start, centerline_point(first, 0).tangent) + h;
   if (s_duodenal - s_fundus < 0.5 * length) {
     std::ostringstream m;
     m << src << ": the surface's open ends are too ragged to cut flat: after cutting beyond their rims only "
       << s_duodenal - s_fundus << " m of its " << length << " m centerline would remain";
     throw std::runtime_error(m.str());
   }
-  cavity = clip_cavity_end(cavity, point_at(first, s_duodenal), tangent_at(first, s_duodenal), src);
+  const CenterlinePoint duodenal_cut = centerline_point(first, s_duodenal);
+  cavity = clip_cavity_end(cavity, duodenal_cut.point, duodenal_cut.tangent, src);
   summary.clipped_ends.push_back("duodenal_end");
   if (fundus_loop >= 0) {
-    cavity = clip_cavity_end(cavity, point_at(first, s_fundus), -tangent_at(first, s_fundus), src);
+    const CenterlinePoint fundus_cut = centerline_point(first, s_fundus);
+    cavity = clip_cavity_end(cavity, fundus_cut.point, -fundus_cut.tangent, src);
     summary.clipped_ends.insert(summary.clipped_ends.begin(), "fundus_end");
   }
   progress.update(1, 3, "remeshing to " + std::to_string(h) + " m");
