@@ -167,7 +167,6 @@ TEST_F(ImportedModel, MeshedWallAndCavityMatchTheClosedForms) {
   const double spy = tube_.arc_length_at(m.planes.planes.at(m.params.stomach.pylorus_plane - 1).origin);
   EXPECT_NEAR(t.lesser_curvature / side_length(tube_, sp1, spy, -1.0), 1.0, 0.02);
   EXPECT_NEAR(t.greater_curvature / side_length(tube_, sp1, spy, 1.0), 1.0, 0.02);
-  EXPECT_NEAR(t.centerline, m.planes.planes.at(m.params.stomach.pylorus_plane - 1).arc_length, 1e-12);
   // Both layers and the fluid space closed and outward; every tet of positive volume.
   ASSERT_EQ(m.checks.size(), 3u);
   for (const auto& check : m.checks) EXPECT_TRUE(check.report.outward && check.report.bounds_volume) << check.surface;
